@@ -1,0 +1,6 @@
+pybind11_add_module(_core MODULE
+  module.cpp
+  export_simulation.cpp
+)
+target_link_libraries(_core PRIVATE gbm_core)
+install(TARGETS _core LIBRARY DESTINATION gbmpp)

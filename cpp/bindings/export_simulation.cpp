@@ -1,0 +1,368 @@
+// Simulation: mutators, zero-copy state views, run, energies, walls and contact tables.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "gbm/core/errors.hpp"
+#include "gbm/models/linear.hpp"
+#include "gbm/simulation.hpp"
+
+namespace py = pybind11;
+using gbm::Index;
+using gbm::Real;
+using gbm::Simulation;
+
+namespace {
+
+using DArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// A numpy array over engine memory; `owner` (the Python Simulation) keeps the memory alive.
+template <class T>
+py::array view(py::handle owner, T* data, std::vector<py::ssize_t> shape, bool writeable) {
+  std::vector<py::ssize_t> strides(shape.size());
+  py::ssize_t s = sizeof(T);
+  for (int k = static_cast<int>(shape.size()) - 1; k >= 0; --k) {
+    strides[k] = s;
+    s *= shape[k];
+  }
+  py::array a(py::dtype::of<T>(), shape, strides, data, owner);
+  if (!writeable) a.attr("flags").attr("writeable") = false;
+  return a;
+}
+
+Simulation& sim_of(py::handle h) { return h.cast<Simulation&>(); }
+
+template <class Vec>
+py::array copy_of(const Vec& v) {
+  using T = typename Vec::value_type;
+  py::array_t<T> a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+gbm::Vec2 vec2(const DArray& a, const char* field) {
+  if (a.ndim() != 1 || a.shape(0) != 2)
+    gbm::fail_input(field, " must have shape (2,), got an array with ", a.ndim(), " dimensions");
+  return gbm::Vec2(a.at(0), a.at(1));
+}
+
+int wall_index(const Simulation& s, int w) {
+  if (w < 0 || w >= static_cast<int>(s.walls.size()))
+    throw py::index_error(gbm::concat("wall index ", w, " is out of range: the simulation has ",
+                                      s.walls.size(), " walls"));
+  return w;
+}
+
+// State array views: writing through them changes the engine state, so forces are marked stale.
+template <class Getter>
+void def_view(py::class_<Simulation>& c, const char* name, Getter get, bool writeable,
+              const char* doc) {
+  c.def_property_readonly(
+      name,
+      [get, writeable](py::object self) {
+        Simulation& s = sim_of(self);
+        s.particles.views_exported = true;
+        if (writeable) s.invalidate_forces();
+        return get(self, s, writeable);
+      },
+      doc);
+}
+
+}  // namespace
+
+void export_simulation(py::module_& m) {
+  py::class_<Simulation> c(m, "Simulation");
+  c.def(py::init<>());
+
+  c.def(
+      "add_discs",
+      [](Simulation& s, const DArray& pos, const DArray& radius, const DArray& density) {
+        if (pos.ndim() != 2 || pos.shape(1) != 2)
+          gbm::fail_input("positions must have shape (N, 2)");
+        if (radius.ndim() != 1 || density.ndim() != 1)
+          gbm::fail_input("radius and density must be 1-D arrays");
+        const Index n = static_cast<Index>(pos.shape(0));
+        if (radius.shape(0) != n || density.shape(0) != n)
+          gbm::fail_input("positions (", n, " rows), radius (", radius.shape(0),
+                          ") and density (", density.shape(0), ") must have the same length");
+        gbm::Vec2Array p(n, 2);
+        gbm::RealArray r(n), d(n);
+        for (Index k = 0; k < n; ++k) {
+          p(k, 0) = pos.at(k, 0);
+          p(k, 1) = pos.at(k, 1);
+          r[k] = radius.at(k);
+          d[k] = density.at(k);
+        }
+        return s.add_discs(p, r, d);
+      },
+      py::arg("positions"), py::arg("radius"), py::arg("density"),
+      "Append discs; returns the first new tag.");
+  c.def(
+      "remove",
+      [](Simulation& s, py::array_t<bool, py::array::c_style | py::array::forcecast> mask) {
+        if (mask.ndim() != 1 || mask.shape(0) != s.particles.size())
+          gbm::fail_input("remove mask must have shape (", s.particles.size(), ",)");
+        std::vector<std::uint8_t> flag(mask.shape(0));
+        for (py::ssize_t k = 0; k < mask.shape(0); ++k) flag[k] = mask.at(k) ? 1 : 0;
+        s.particles.remove(flag);
+        s.invalidate_lists();
+      },
+      py::arg("mask"));
+  c.def(
+      "set_radii",
+      [](Simulation& s, const DArray& r) {
+        if (r.ndim() != 1 || r.shape(0) != s.particles.size())
+          gbm::fail_input("radius must have shape (", s.particles.size(), ",)");
+        for (py::ssize_t k = 0; k < r.shape(0); ++k)
+          if (!(r.at(k) > 0.0) || !std::isfinite(r.at(k)))
+            gbm::fail_input("radius[", k, "] = ", r.at(k),
+                            " is not allowed: it must be finite and > 0");
+        for (py::ssize_t k = 0; k < r.shape(0); ++k) s.particles.radius[k] = r.at(k);
+        s.particles.update_mass(s.model.thickness);
+        s.invalidate_lists();
+      },
+      py::arg("radius"));
+  c.def(
+      "set_density",
+      [](Simulation& s, const DArray& d) {
+        if (d.ndim() != 1 || d.shape(0) != s.particles.size())
+          gbm::fail_input("density must have shape (", s.particles.size(), ",)");
+        for (py::ssize_t k = 0; k < d.shape(0); ++k)
+          if (!(d.at(k) > 0.0) || !std::isfinite(d.at(k)))
+            gbm::fail_input("density[", k, "] = ", d.at(k),
+                            " is not allowed: it must be finite and > 0");
+        for (py::ssize_t k = 0; k < d.shape(0); ++k) s.particles.density[k] = d.at(k);
+        s.particles.update_mass(s.model.thickness);
+        s.invalidate_lists();
+      },
+      py::arg("density"));
+  c.def(
+      "set_fixity",
+      [](Simulation& s, py::array_t<std::int64_t, py::array::c_style | py::array::forcecast> rows,
+         int flags) {
+        if (flags < 0 || flags > 7)
+          gbm::fail_input("fixity flags = ", flags, " is not allowed: bits 1, 2, 4 (0..7)");
+        if (rows.ndim() != 1) gbm::fail_input("rows must be a 1-D array of particle rows");
+        for (py::ssize_t k = 0; k < rows.shape(0); ++k)
+          if (rows.at(k) < 0 || rows.at(k) >= s.particles.size())
+            throw py::index_error(gbm::concat("particle row ", rows.at(k),
+                                              " is out of range 0..", s.particles.size() - 1));
+        for (py::ssize_t k = 0; k < rows.shape(0); ++k)
+          s.particles.fixity[rows.at(k)] = static_cast<std::uint8_t>(flags);
+        s.invalidate_lists();
+      },
+      py::arg("rows"), py::arg("flags"));
+  c.def("index_of", [](const Simulation& s, gbm::Tag t) { return s.particles.index_of(t); });
+
+  c.def(
+      "add_wall",
+      [](Simulation& s, const DArray& point, const DArray& normal, const DArray& velocity,
+         double fric) {
+        return s.add_wall(vec2(point, "point"), vec2(normal, "normal"),
+                          vec2(velocity, "velocity"), fric);
+      },
+      py::arg("point"), py::arg("normal"), py::arg("velocity"), py::arg("fric") = 0.0);
+  c.def_property_readonly("n_walls", [](const Simulation& s) { return s.walls.size(); });
+  c.def("set_wall_velocity", [](Simulation& s, int w, const DArray& v) {
+    const gbm::Vec2 vel = vec2(v, "velocity");
+    gbm::require_finite("wall velocity x", vel.x());
+    gbm::require_finite("wall velocity y", vel.y());
+    s.walls[wall_index(s, w)].velocity = vel;
+  });
+  c.def("set_wall_point", [](Simulation& s, int w, const DArray& p) {
+    const gbm::Vec2 pt = vec2(p, "point");
+    gbm::require_finite("wall point x", pt.x());
+    gbm::require_finite("wall point y", pt.y());
+    s.walls[wall_index(s, w)].point = pt;
+    s.invalidate_lists();
+  });
+  c.def("wall_state", [](const Simulation& s, int w) {
+    const gbm::Wall& wl = s.walls[wall_index(s, w)];
+    py::dict d;
+    d["point"] = py::make_tuple(wl.point.x(), wl.point.y());
+    d["normal"] = py::make_tuple(wl.normal.x(), wl.normal.y());
+    d["velocity"] = py::make_tuple(wl.velocity.x(), wl.velocity.y());
+    d["force"] = py::make_tuple(wl.force.x(), wl.force.y());
+    d["fric"] = wl.fric;
+    d["contact_stiffness"] = wl.contact_stiffness;
+    d["n_contacts"] = wl.n_active;
+    return d;
+  });
+  c.def("wall_forces", [](const Simulation& s) {
+    py::array_t<double> a({static_cast<py::ssize_t>(s.walls.size()), py::ssize_t{2}});
+    auto r = a.mutable_unchecked<2>();
+    for (std::size_t w = 0; w < s.walls.size(); ++w) {
+      r(w, 0) = s.walls[w].force.x();
+      r(w, 1) = s.walls[w].force.y();
+    }
+    return a;
+  });
+
+  c.def("set_linear_direct", [](Simulation& s, double kn, double ks, double fric) {
+    gbm::LinearParams p;
+    p.kn = kn;
+    p.ks = ks;
+    p.fric = fric;
+    s.set_linear(p);
+  });
+  c.def("set_linear_deformability", [](Simulation& s, double emod, double kratio, double fric) {
+    gbm::LinearParams p;
+    p.deformability = true;
+    p.emod = emod;
+    p.kratio = kratio;
+    p.fric = fric;
+    s.set_linear(p);
+  });
+  c.def("linear_params", [](const Simulation& s) {
+    const gbm::LinearParams& p = s.model.linear;
+    py::dict d;
+    d["deformability"] = p.deformability;
+    d["kn"] = p.kn;
+    d["ks"] = p.ks;
+    d["emod"] = p.emod;
+    d["kratio"] = p.kratio;
+    d["fric"] = p.fric;
+    return d;
+  });
+  c.def_property("damping", [](const Simulation& s) { return s.model.damping; },
+                 &Simulation::set_damping);
+  c.def_property(
+      "gravity", [](const Simulation& s) { return py::make_tuple(s.model.gravity.x(), s.model.gravity.y()); },
+      [](Simulation& s, const DArray& g) { s.set_gravity(vec2(g, "gravity")); });
+  c.def_property("thickness", [](const Simulation& s) { return s.model.thickness; },
+                 &Simulation::set_thickness);
+  c.def_property("skin", &Simulation::skin, &Simulation::set_skin);
+  c.def_property("safety", [](const Simulation& s) { return s.model.safety; },
+                 &Simulation::set_safety);
+  c.def_property(
+      "track_energy", [](const Simulation& s) { return s.model.track_energy; },
+      [](Simulation& s, bool on) { s.model.track_energy = on; });
+  c.def_property("num_threads", &Simulation::num_threads, &Simulation::set_num_threads);
+  c.def("set_timestep", &Simulation::set_timestep, py::arg("dt"));
+  c.def("timestep", &Simulation::timestep);
+  c.def_property_readonly("user_timestep", [](const Simulation& s) { return s.model.timestep; });
+  c.def("stability_limit", &Simulation::stability_limit);
+
+  c.def("run", &Simulation::run, py::arg("n_steps"), py::call_guard<py::gil_scoped_release>());
+  c.def("refresh", &Simulation::refresh);
+  c.def("invalidate_forces", &Simulation::invalidate_forces);
+  c.def_property_readonly("step", &Simulation::step);
+  c.def_property_readonly("time", &Simulation::time);
+  c.def_property_readonly("n_rebuilds", &Simulation::n_rebuilds);
+  c.def_property_readonly("n_particles", [](const Simulation& s) { return s.particles.size(); });
+
+  c.def("energy", [](const Simulation& s) {
+    const gbm::Energy& e = s.energy();
+    py::dict d;
+    d["kinetic"] = e.kinetic;
+    d["strain"] = e.strain;
+    d["work_boundary"] = e.work_boundary;
+    d["work_body"] = e.work_body;
+    d["dissipated_damping"] = e.dissipated_damping;
+    d["dissipated_friction"] = e.dissipated_friction;
+    return d;
+  });
+
+  c.def("contacts", [](const Simulation& s) {
+    const gbm::ContactTable& C = s.contacts();
+    py::dict d;
+    d["i"] = copy_of(C.i);
+    d["j"] = copy_of(C.j);
+    d["fn"] = copy_of(C.fn);
+    d["fs"] = copy_of(C.fs);
+    d["kn"] = copy_of(C.kn);
+    d["ks"] = copy_of(C.ks);
+    return d;
+  });
+  c.def("wall_contacts", [](const Simulation& s) {
+    const gbm::WallContactTable& W = s.wall_contacts();
+    py::dict d;
+    d["particle"] = copy_of(W.p);
+    d["wall"] = copy_of(W.w);
+    d["fn"] = copy_of(W.fn);
+    d["fs"] = copy_of(W.fs);
+    return d;
+  });
+
+  auto n_of = [](const Simulation& s) { return static_cast<py::ssize_t>(s.particles.size()); };
+  def_view(c, "positions",
+           [n_of](py::handle self, Simulation& s, bool w) {
+             return view(self, s.particles.pos.data(), {n_of(s), 2}, w);
+           },
+           true, "(N, 2) m, centre positions (writeable view)");
+  def_view(c, "velocities",
+           [n_of](py::handle self, Simulation& s, bool w) {
+             return view(self, s.particles.vel.data(), {n_of(s), 2}, w);
+           },
+           true, "(N, 2) m/s, velocities at t - dt/2 (writeable view)");
+  def_view(c, "forces",
+           [n_of](py::handle self, Simulation& s, bool w) {
+             return view(self, s.particles.force.data(), {n_of(s), 2}, w);
+           },
+           false, "(N, 2) N, resultant forces at t (read-only view)");
+  def_view(c, "rotations",
+           [n_of](py::handle self, Simulation& s, bool w) {
+             return view(self, s.particles.rot.data(), {n_of(s)}, w);
+           },
+           true, "(N,) rad, rotation angles (writeable view)");
+  def_view(c, "spins",
+           [n_of](py::handle self, Simulation& s, bool w) {
+             return view(self, s.particles.spin.data(), {n_of(s)}, w);
+           },
+           true, "(N,) rad/s, angular velocities at t - dt/2 (writeable view)");
+  def_view(c, "moments",
+           [n_of](py::handle self, Simulation& s, bool w) {
+             return view(self, s.particles.moment.data(), {n_of(s)}, w);
+           },
+           false, "(N,) N m, resultant moments at t (read-only view)");
+  def_view(c, "radii",
+           [n_of](py::handle self, Simulation& s, bool w) {
+             return view(self, s.particles.radius.data(), {n_of(s)}, w);
+           },
+           false, "(N,) m, radii (read-only view; use set_radii)");
+  def_view(c, "masses",
+           [n_of](py::handle self, Simulation& s, bool w) {
+             return view(self, s.particles.mass.data(), {n_of(s)}, w);
+           },
+           false, "(N,) kg, masses (read-only view)");
+  def_view(c, "inertias",
+           [n_of](py::handle self, Simulation& s, bool w) {
+             return view(self, s.particles.inertia.data(), {n_of(s)}, w);
+           },
+           false, "(N,) kg m^2, moments of inertia (read-only view)");
+  def_view(c, "tags",
+           [n_of](py::handle self, Simulation& s, bool w) {
+             return view(self, s.particles.tag.data(), {n_of(s)}, w);
+           },
+           false, "(N,) int64, stable particle tags (read-only view)");
+  def_view(c, "grains",
+           [n_of](py::handle self, Simulation& s, bool w) {
+             return view(self, s.particles.grain.data(), {n_of(s)}, w);
+           },
+           true, "(N,) int32, grain id, -1 for none (writeable view)");
+  def_view(c, "minerals",
+           [n_of](py::handle self, Simulation& s, bool w) {
+             return view(self, s.particles.mineral.data(), {n_of(s)}, w);
+           },
+           true, "(N,) int32, mineral id, -1 for none (writeable view)");
+  def_view(c, "fixity",
+           [n_of](py::handle self, Simulation& s, bool w) {
+             return view(self, s.particles.fixity.data(), {n_of(s)}, w);
+           },
+           false, "(N,) uint8, bits 1: fix vx, 2: fix vy, 4: fix spin (read-only; use set_fixity)");
+
+  m.def(
+      "linear_single",
+      [](double overlap, double shear_increment, double fs_old, double kn, double ks, double mu) {
+        const gbm::LinearUpdate u =
+            gbm::LinearEvaluator::single(overlap, shear_increment, fs_old, kn, ks, mu);
+        py::dict d;
+        d["fn"] = u.fn;
+        d["fs"] = u.fs;
+        d["slip"] = u.slip;
+        d["dissipated"] = u.dissipated;
+        return d;
+      },
+      py::arg("overlap"), py::arg("shear_increment"), py::arg("fs_old"), py::arg("kn"),
+      py::arg("ks"), py::arg("mu"));
+}

@@ -1,0 +1,17 @@
+# The engine: Python-free, linked alone by the C++ tests and by the extension.
+add_library(gbm_core STATIC
+  core/state.cpp
+  contacts/neighbor_list.cpp
+  integrate/timestep.cpp
+  simulation.cpp
+)
+target_include_directories(gbm_core PUBLIC ${PROJECT_SOURCE_DIR}/cpp)
+target_link_libraries(gbm_core PUBLIC Eigen3::Eigen)
+target_compile_features(gbm_core PUBLIC cxx_std_17)
+if(GBM_OPENMP)
+  target_link_libraries(gbm_core PUBLIC OpenMP::OpenMP_CXX)
+  target_compile_definitions(gbm_core PUBLIC GBM_HAVE_OPENMP=1)
+endif()
+if(GBM_NATIVE_ARCH)
+  target_compile_options(gbm_core PUBLIC -march=native)
+endif()

@@ -1,0 +1,56 @@
+// Parameters that stay fixed during a run (MuJoCo "model"). PFC parameter names in comments.
+#pragma once
+
+#include "gbm/core/types.hpp"
+
+namespace gbm {
+
+/// PFC `linear` contact parameters: either direct stiffnesses (kn, ks) or the deformability
+/// method (emod E*, kratio κ*), from which kn = A·E*/L, ks = kn/κ*, with A = 2·min(R1,R2)·t and
+/// L = R1 + R2 for a disc pair, A = 2·R·t and L = R for a disc and a wall.
+struct LinearParams {
+  bool deformability = false;  ///< true: use emod/kratio; false: use kn/ks
+  Real kn = 0.0;               ///< N/m, normal stiffness (direct)
+  Real ks = 0.0;               ///< N/m, shear stiffness (direct)
+  Real emod = 0.0;             ///< Pa, effective modulus E* (deformability)
+  Real kratio = 0.0;           ///< –, κ* = kn/ks (deformability)
+  Real fric = 0.0;             ///< –, Coulomb friction coefficient μ
+};
+
+/// Integration and detection settings.
+struct Model {
+  Real thickness = 1.0;              ///< m, out-of-plane thickness t of every disc
+  Vec2 gravity = Vec2::Zero();       ///< m/s², body acceleration
+  Real damping = 0.7;                ///< –, local (Cundall) damping coefficient α in [0, 1)
+  Real safety = 0.8;                 ///< –, automatic timestep = safety × stability limit
+  Real timestep = 0.0;               ///< s, user timestep; 0 selects the automatic timestep
+  Real skin = 0.0;                   ///< m, Verlet skin; 0 selects 0.2 × the smallest radius
+  bool track_energy = true;          ///< accumulate work and dissipation every step
+  LinearParams linear;
+};
+
+/// Normal and shear stiffness of a disc–disc linear contact (N/m).
+inline void linear_pair_stiffness(const LinearParams& p, Real thickness, Real r1, Real r2,
+                                  Real& kn, Real& ks) {
+  if (p.deformability) {
+    const Real rmin = r1 < r2 ? r1 : r2;
+    kn = 2.0 * rmin * thickness * p.emod / (r1 + r2);
+    ks = kn / p.kratio;
+  } else {
+    kn = p.kn;
+    ks = p.ks;
+  }
+}
+
+/// Normal and shear stiffness of a disc–wall linear contact (N/m): A = 2Rt, L = R.
+inline void linear_wall_stiffness(const LinearParams& p, Real thickness, Real& kn, Real& ks) {
+  if (p.deformability) {
+    kn = 2.0 * thickness * p.emod;
+    ks = kn / p.kratio;
+  } else {
+    kn = p.kn;
+    ks = p.ks;
+  }
+}
+
+}  // namespace gbm

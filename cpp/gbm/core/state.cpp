@@ -1,0 +1,123 @@
+#include "gbm/core/state.hpp"
+
+#include <cmath>
+
+#include "gbm/core/errors.hpp"
+
+namespace gbm {
+
+namespace {
+constexpr Real kPi = 3.14159265358979323846;
+
+template <class A, class Graveyard>
+void resize_rows(A& a, Index n, bool retire, Graveyard& graveyard) {
+  const Index keep = std::min<Index>(n, static_cast<Index>(a.rows()));
+  A fresh(n, a.cols());
+  fresh.topRows(keep) = a.topRows(keep);
+  if (retire) graveyard.push_back(std::move(a));
+  a = std::move(fresh);
+}
+}  // namespace
+
+void ParticleState::resize(Index n) {
+  const bool r = views_exported;
+  resize_rows(pos, n, r, retired_vec2_);
+  resize_rows(vel, n, r, retired_vec2_);
+  resize_rows(force, n, r, retired_vec2_);
+  resize_rows(rot, n, r, retired_real_);
+  resize_rows(spin, n, r, retired_real_);
+  resize_rows(moment, n, r, retired_real_);
+  resize_rows(radius, n, r, retired_real_);
+  resize_rows(density, n, r, retired_real_);
+  resize_rows(mass, n, r, retired_real_);
+  resize_rows(inertia, n, r, retired_real_);
+  resize_rows(tag, n, r, retired_tag_);
+  resize_rows(grain, n, r, retired_int_);
+  resize_rows(mineral, n, r, retired_int_);
+  resize_rows(fixity, n, r, retired_flag_);
+}
+
+Tag ParticleState::add_discs(const Vec2Array& positions, const RealArray& radii,
+                             const RealArray& densities, Real thickness) {
+  const Index m = static_cast<Index>(radii.size());
+  if (positions.rows() != m || densities.size() != m)
+    fail_input("positions (", positions.rows(), " rows), radius (", radii.size(),
+               ") and density (", densities.size(), ") must have the same length");
+  for (Index k = 0; k < m; ++k) {
+    if (!std::isfinite(positions(k, 0)) || !std::isfinite(positions(k, 1)))
+      fail_input("position[", k, "] = (", positions(k, 0), ", ", positions(k, 1),
+                 ") is not allowed: coordinates must be finite");
+    if (!(radii[k] > 0.0) || !std::isfinite(radii[k]))
+      fail_input("radius[", k, "] = ", radii[k], " is not allowed: it must be finite and > 0");
+    if (!(densities[k] > 0.0) || !std::isfinite(densities[k]))
+      fail_input("density[", k, "] = ", densities[k], " is not allowed: it must be finite and > 0");
+  }
+  if (next_tag + m >= (Tag{1} << 31)) fail_input("too many particles: tags are limited to 2^31");
+  const Index n0 = size();
+  resize(n0 + m);
+  const Tag first = next_tag;
+  for (Index k = 0; k < m; ++k) {
+    const Index r = n0 + k;
+    pos.row(r) = positions.row(k);
+    vel.row(r).setZero();
+    force.row(r).setZero();
+    rot[r] = spin[r] = moment[r] = 0.0;
+    radius[r] = radii[k];
+    density[r] = densities[k];
+    tag[r] = next_tag;
+    grain[r] = -1;
+    mineral[r] = -1;
+    fixity[r] = 0;
+    rtag.push_back(r);
+    ++next_tag;
+  }
+  update_mass(thickness);
+  return first;
+}
+
+void ParticleState::update_mass(Real thickness) {
+  for (Index r = 0; r < size(); ++r) {
+    mass[r] = density[r] * kPi * radius[r] * radius[r] * thickness;
+    inertia[r] = 0.5 * mass[r] * radius[r] * radius[r];
+  }
+}
+
+void ParticleState::remove(const std::vector<std::uint8_t>& remove_flag) {
+  if (static_cast<Index>(remove_flag.size()) != size())
+    fail_input("remove mask has length ", remove_flag.size(), ", expected ", size());
+  Index w = 0;
+  for (Index r = 0; r < size(); ++r) {
+    if (remove_flag[r]) {
+      rtag[tag[r]] = -1;
+      continue;
+    }
+    if (w != r) {
+      pos.row(w) = pos.row(r);
+      vel.row(w) = vel.row(r);
+      force.row(w) = force.row(r);
+      rot[w] = rot[r];
+      spin[w] = spin[r];
+      moment[w] = moment[r];
+      radius[w] = radius[r];
+      density[w] = density[r];
+      mass[w] = mass[r];
+      inertia[w] = inertia[r];
+      tag[w] = tag[r];
+      grain[w] = grain[r];
+      mineral[w] = mineral[r];
+      fixity[w] = fixity[r];
+    }
+    rtag[tag[w]] = w;
+    ++w;
+  }
+  resize(w);
+}
+
+Index ParticleState::index_of(Tag t) const {
+  if (t < 0 || t >= static_cast<Tag>(rtag.size()) || rtag[t] < 0)
+    fail_input("tag ", t, " does not name a particle (valid tags are 0..", next_tag - 1,
+               ", removed ones excluded)");
+  return rtag[t];
+}
+
+}  // namespace gbm

@@ -1,0 +1,138 @@
+// The step loop: integrate, detect, compute forces. No allocation inside a step except at a
+// neighbour-list rebuild (vectors keep their capacity, so steady runs do not allocate).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "gbm/contacts/neighbor_list.hpp"
+#include "gbm/core/model.hpp"
+#include "gbm/core/state.hpp"
+#include "gbm/integrate/timestep.hpp"
+#include "gbm/walls/wall.hpp"
+
+namespace gbm {
+
+/// Family 1: linear frictional contacts between discs, one row per Verlet candidate pair.
+/// Frame per contact: n̂ from particle i to particle j, t̂ = ẑ × n̂.
+struct ContactTable {
+  std::vector<Index> i, j;          ///< (C) particle rows, i < j
+  std::vector<std::uint64_t> key;   ///< (C) pair_key(tag_i, tag_j): history survives rebuilds
+  std::vector<Real> kn, ks, mu;     ///< (C) N/m, N/m, –
+  std::vector<Real> fn;             ///< (C) N, normal force at t, compression positive
+  std::vector<Real> fs;             ///< (C) N, shear force at t along t̂ (the history)
+  std::vector<Real> fx, fy;         ///< (C) N, force on particle j (particle i gets the opposite)
+  std::vector<Real> mi, mj;         ///< (C) N·m, moment on particles i and j
+  std::vector<Index> adj_start;     ///< (N + 1) CSR offsets into adj
+  std::vector<Index> adj;           ///< (2C) entries 2c + side (side 0: i, 1: j), ascending c
+  Index size() const { return static_cast<Index>(i.size()); }
+};
+
+/// Disc–wall linear contacts, one row per candidate (particle, wall).
+struct WallContactTable {
+  std::vector<Index> p;             ///< (W) particle row
+  std::vector<int> w;               ///< (W) wall index
+  std::vector<std::uint64_t> key;   ///< (W) (tag << 16) | wall
+  std::vector<Real> kn, ks, mu;     ///< (W)
+  std::vector<Real> fn, fs;         ///< (W) N; frame n̂ from particle to wall, t̂ = ẑ × n̂
+  std::vector<Real> fx, fy, m;      ///< (W) force (N) and moment (N·m) on the particle
+  Index size() const { return static_cast<Index>(p.size()); }
+};
+
+/// Energy bookkeeping (J). kinetic and strain refer to the time of the last velocity update;
+/// the others are totals since the start. Balance: kinetic + strain + dissipated_* − work_* ≈ const.
+struct Energy {
+  Real kinetic = 0.0;              ///< translational + rotational, time-centred velocities
+  Real strain = 0.0;               ///< stored in contact springs
+  Real work_boundary = 0.0;        ///< done on the particles by walls and prescribed velocities
+  Real work_body = 0.0;            ///< done by gravity
+  Real dissipated_damping = 0.0;   ///< removed by local damping
+  Real dissipated_friction = 0.0;  ///< removed by Coulomb slip (and springs reset on separation)
+};
+
+class Simulation {
+ public:
+  Model model;
+  ParticleState particles;
+  std::vector<Wall> walls;
+
+  /// Advance n steps. Throws SimulationError (state of the last good step kept) on a non-finite
+  /// state or an unstable user timestep.
+  void run(std::int64_t n_steps);
+
+  /// Set the timestep: 0 selects automatic (safety × limit, updated at every list rebuild); a value
+  /// above the current stability limit is refused with both numbers in the message.
+  void set_timestep(Real dt);
+  /// Timestep of the next step (s).
+  Real timestep();
+  /// Current stability limit 2/ω_max bound (s); +∞ when nothing is in contact range.
+  Real stability_limit();
+
+  void set_num_threads(int n);
+  int num_threads() const { return threads_; }
+
+  /// Marks forces stale (the caller changed the state); the next run recomputes them first.
+  void invalidate_forces() { forces_valid_ = false; }
+  /// Marks the neighbour lists stale too (particles or walls added or removed).
+  void invalidate_lists() {
+    lists_valid_ = false;
+    forces_valid_ = false;
+  }
+
+  /// Validating mutators (InputError names the field).
+  Tag add_discs(const Vec2Array& positions, const RealArray& radii, const RealArray& densities);
+  int add_wall(const Vec2& point, const Vec2& normal, const Vec2& velocity, Real fric);
+  void set_linear(const LinearParams& p);
+  void set_damping(Real alpha);
+  void set_gravity(const Vec2& g);
+  void set_thickness(Real t);
+  void set_skin(Real s);
+  void set_safety(Real s);
+
+  /// Make the lists and forces current without stepping (for inspection).
+  void refresh();
+
+  const ContactTable& contacts() const { return contacts_; }
+  const WallContactTable& wall_contacts() const { return wall_contacts_; }
+  const Energy& energy() const { return energy_; }
+  std::int64_t step() const { return step_; }
+  Real time() const { return time_; }
+  std::int64_t n_rebuilds() const { return n_rebuilds_; }
+  Real skin() const;
+  /// Rebuilds at which a fixed user timestep was above the new stability limit (flag, not error).
+  std::int64_t timestep_exceedances() const { return timestep_exceedances_; }
+  Real max_timestep_ratio() const { return max_timestep_ratio_; }
+
+ private:
+  void prepare();
+  void rebuild();
+  void compute_forces(Real dt);
+  void integrate(Real dt);
+  void check_linear_params() const;
+  Real max_displacement_since_build() const;
+  Real nominal_limit() const;
+
+  ContactTable contacts_;
+  WallContactTable wall_contacts_;
+  CellGrid grid_;
+  StiffnessBound bound_;
+  Vec2Array pos_at_build_;
+  std::vector<std::pair<std::uint64_t, Real>> history_;  // sorted (key, fs) at rebuild
+  std::vector<Real> chunk_a_, chunk_b_, chunk_c_, chunk_d_;  // deterministic partial sums
+  Energy energy_;
+  Real strain_pending_ = 0.0;  // strain energy of the last force evaluation
+  Real dt_ = 0.0;              // timestep in use
+  Real dt_prev_ = 0.0;         // timestep of the previous drift (0 before the first step)
+  Real dt_limit_ = 0.0;        // stability limit at the last rebuild
+  Real max_disp_ = 0.0;        // max particle displacement since build (updated while stepping)
+  std::int64_t step_ = 0;
+  Real time_ = 0.0;
+  std::int64_t n_rebuilds_ = 0;
+  std::int64_t timestep_exceedances_ = 0;
+  Real max_timestep_ratio_ = 0.0;
+  bool lists_valid_ = false;
+  bool forces_valid_ = false;
+  int threads_ = 1;
+};
+
+}  // namespace gbm

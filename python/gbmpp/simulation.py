@@ -1,0 +1,254 @@
+"""The Python face of the engine: a thin class over ``gbmpp._core.Simulation``.
+
+State arrays (``positions``, ``velocities``, ...) are zero-copy numpy views of the engine's
+memory: writing through a writeable view changes the simulation. Views taken before particles
+are added or removed keep pointing at the old (retired, still valid) memory, so take them again.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from gbmpp import _core
+
+ArrayLike = np.ndarray | Sequence[float] | float
+
+
+def _as_vec2(value: ArrayLike, field: str) -> np.ndarray:
+    arr = np.asarray(value, dtype=float)
+    if arr.shape != (2,):
+        raise ValueError(f"{field} must be a 2-vector (x, y), got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{field} = {tuple(arr)} is not allowed: components must be finite")
+    return arr
+
+
+def _as_column(value: ArrayLike, n: int, field: str) -> np.ndarray:
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim == 0:
+        arr = np.full(n, float(arr))
+    if arr.shape != (n,):
+        raise ValueError(f"{field} must be a scalar or have shape ({n},), got shape {arr.shape}")
+    return np.ascontiguousarray(arr)
+
+
+class Simulation:
+    """A 2D discrete-element simulation of discs, straight walls and (later) bonds.
+
+    Args:
+        thickness: out-of-plane disc thickness t [m] (mass = ρ·π·R²·t).
+        damping: local (Cundall) damping α in [0, 1); 0.7 is the PFC rock default.
+        gravity: body acceleration (gx, gy) [m/s²].
+        num_threads: OpenMP threads; results are identical for any count.
+    """
+
+    def __init__(
+        self,
+        *,
+        thickness: float = 1.0,
+        damping: float = 0.7,
+        gravity: ArrayLike = (0.0, 0.0),
+        num_threads: int | None = None,
+    ) -> None:
+        self._core = _core.Simulation()
+        self._core.thickness = float(thickness)
+        self._core.damping = float(damping)
+        self._core.gravity = _as_vec2(gravity, "gravity")
+        if num_threads is not None:
+            self.num_threads = num_threads
+
+    # ------------------------------------------------------------------ building
+    def add_discs(self, positions: ArrayLike, radius: ArrayLike, density: ArrayLike) -> np.ndarray:
+        """Append discs. ``positions`` (N, 2) m; ``radius`` and ``density`` (kg/m³) scalars or (N,).
+
+        Returns the (N,) tags of the new discs.
+        """
+        pos = np.asarray(positions, dtype=float)
+        if pos.ndim == 1 and pos.shape == (2,):
+            pos = pos.reshape(1, 2)
+        if pos.ndim != 2 or pos.shape[1] != 2:
+            raise ValueError(f"positions must have shape (N, 2), got shape {pos.shape}")
+        n = pos.shape[0]
+        r = _as_column(radius, n, "radius")
+        rho = _as_column(density, n, "density")
+        first = self._core.add_discs(np.ascontiguousarray(pos), r, rho)
+        return np.arange(first, first + n, dtype=np.int64)
+
+    def add_wall(
+        self,
+        point: ArrayLike,
+        normal: ArrayLike,
+        velocity: ArrayLike = (0.0, 0.0),
+        fric: float = 0.0,
+    ) -> int:
+        """Add an infinite straight wall through ``point`` whose ``normal`` points at the discs.
+
+        The wall moves at the prescribed ``velocity`` [m/s]; ``fric`` is the disc–wall friction.
+        Returns the wall index.
+        """
+        return self._core.add_wall(
+            _as_vec2(point, "point"), _as_vec2(normal, "normal"), _as_vec2(velocity, "velocity"),
+            float(fric),
+        )
+
+    def set_linear(
+        self,
+        *,
+        kn: float | None = None,
+        ks: float | None = None,
+        emod: float | None = None,
+        kratio: float | None = None,
+        fric: float = 0.0,
+    ) -> None:
+        """Linear contact model (PFC ``linear``): give ``kn``/``ks`` [N/m], or ``emod`` [Pa] and
+        ``kratio`` for the deformability method (kn = 2·min(R1,R2)·t·E*/(R1+R2), ks = kn/κ*)."""
+        direct = kn is not None or ks is not None
+        deform = emod is not None or kratio is not None
+        if direct == deform:
+            raise ValueError(
+                "set_linear needs either kn (and ks) or emod and kratio, not both and not neither"
+            )
+        if direct:
+            if kn is None:
+                raise ValueError("kn is missing: give kn (N/m, > 0) with ks")
+            self._core.set_linear_direct(float(kn), float(0.0 if ks is None else ks), float(fric))
+        else:
+            if emod is None or kratio is None:
+                raise ValueError("the deformability method needs both emod (Pa) and kratio")
+            self._core.set_linear_deformability(float(emod), float(kratio), float(fric))
+
+    def set_wall_velocity(self, wall: int, velocity: ArrayLike) -> None:
+        self._core.set_wall_velocity(int(wall), _as_vec2(velocity, "velocity"))
+
+    def fix(self, rows: ArrayLike, *, vx: bool = True, vy: bool = True, spin: bool = True) -> None:
+        """Prescribe the velocity components of the given particle rows (they keep their value)."""
+        flags = (1 if vx else 0) | (2 if vy else 0) | (4 if spin else 0)
+        self._core.set_fixity(np.atleast_1d(np.asarray(rows, dtype=np.int64)), flags)
+
+    def remove(self, mask: ArrayLike) -> None:
+        """Remove the particles where ``mask`` (N,) is true."""
+        self._core.remove(np.asarray(mask, dtype=bool))
+
+    # ------------------------------------------------------------------ parameters
+    @property
+    def damping(self) -> float:
+        return self._core.damping
+
+    @damping.setter
+    def damping(self, alpha: float) -> None:
+        self._core.damping = float(alpha)
+
+    @property
+    def num_threads(self) -> int:
+        return self._core.num_threads
+
+    @num_threads.setter
+    def num_threads(self, n: int) -> None:
+        self._core.num_threads = int(n)
+
+    @property
+    def timestep(self) -> float:
+        """Timestep of the next step [s] (automatic unless set)."""
+        return self._core.timestep()
+
+    @timestep.setter
+    def timestep(self, dt: float) -> None:
+        """Set a fixed timestep [s]; 0 restores the automatic one. Above the limit: ValueError."""
+        self._core.set_timestep(float(dt))
+
+    def stability_limit(self) -> float:
+        """Lower bound of the critical timestep of the current contacts [s] (Gershgorin)."""
+        return self._core.stability_limit()
+
+    @property
+    def skin(self) -> float:
+        return self._core.skin
+
+    @skin.setter
+    def skin(self, s: float) -> None:
+        self._core.skin = float(s)
+
+    # ------------------------------------------------------------------ running
+    def run(self, n_steps: int) -> None:
+        """Advance ``n_steps`` timesteps in C++ (the GIL is released)."""
+        if isinstance(n_steps, bool) or int(n_steps) != n_steps:
+            raise ValueError(f"n_steps = {n_steps!r} is not allowed: it must be an integer >= 0")
+        self._core.run(int(n_steps))
+
+    @property
+    def step(self) -> int:
+        return self._core.step
+
+    @property
+    def time(self) -> float:
+        return self._core.time
+
+    @property
+    def n_particles(self) -> int:
+        return self._core.n_particles
+
+    # ------------------------------------------------------------------ state views
+    @property
+    def positions(self) -> np.ndarray:
+        """(N, 2) m, writeable view."""
+        return self._core.positions
+
+    @property
+    def velocities(self) -> np.ndarray:
+        """(N, 2) m/s at t − Δt/2, writeable view."""
+        return self._core.velocities
+
+    @property
+    def spins(self) -> np.ndarray:
+        """(N,) rad/s at t − Δt/2, writeable view."""
+        return self._core.spins
+
+    @property
+    def rotations(self) -> np.ndarray:
+        """(N,) rad, writeable view."""
+        return self._core.rotations
+
+    @property
+    def forces(self) -> np.ndarray:
+        """(N, 2) N, resultant forces at t, read-only view."""
+        return self._core.forces
+
+    @property
+    def moments(self) -> np.ndarray:
+        """(N,) N·m, read-only view."""
+        return self._core.moments
+
+    @property
+    def radii(self) -> np.ndarray:
+        """(N,) m, read-only view."""
+        return self._core.radii
+
+    @property
+    def masses(self) -> np.ndarray:
+        """(N,) kg, read-only view."""
+        return self._core.masses
+
+    @property
+    def tags(self) -> np.ndarray:
+        """(N,) stable particle tags, read-only view."""
+        return self._core.tags
+
+    # ------------------------------------------------------------------ outputs
+    def energy(self) -> dict[str, float]:
+        """Energies [J]: kinetic and strain at the last velocity update; work and dissipation
+        totals since the start."""
+        return dict(self._core.energy())
+
+    def wall_forces(self) -> np.ndarray:
+        """(n_walls, 2) N, force the particles exert on each wall."""
+        return self._core.wall_forces()
+
+    def wall(self, index: int) -> dict:
+        """State of one wall: point, normal, velocity, force, contact count and stiffness."""
+        return dict(self._core.wall_state(int(index)))
+
+    def contacts(self) -> dict[str, np.ndarray]:
+        """Copy of the disc–disc contact table (rows i < j; fn compression-positive)."""
+        return dict(self._core.contacts())

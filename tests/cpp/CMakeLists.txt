@@ -1,0 +1,10 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(gbm_tests
+  test_linear.cpp
+  test_neighbor_list.cpp
+  test_dynamics.cpp
+  test_timestep.cpp
+)
+target_link_libraries(gbm_tests PRIVATE gbm_core GTest::gtest GTest::gtest_main)
+gtest_discover_tests(gbm_tests DISCOVERY_TIMEOUT 60)
