@@ -1,8 +1,9 @@
 """``make demo``: the most complete end-to-end job gbmpp has today.
 
-A granular packing of ~2,000 polydisperse discs is rained into a box, then compressed between
-two platens (side walls fixed, top platen driven down at constant speed). Prints the axial
-stress against the axial strain, with the energy balance at the end.
+A loose granular packing of ~1,700 polydisperse discs (radii 0.4–0.66 mm, linear contacts with
+friction 0.5) in a box is compressed between two platens: side walls fixed, the top platen driven
+down at constant speed. It prints the axial and lateral stress against the axial strain (the
+packing jams, then stiffens), and the energy balance of the run.
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ def build_packing(width: float, height: float, rmin: float, ratio: float, seed: 
     radius = rng.uniform(rmin, rmax, size=len(pos))
     pos += rng.uniform(-1, 1, size=pos.shape) * (pitch / 2 - radius)[:, None]
 
-    sim = Simulation(damping=0.7, gravity=(0.0, -9.81))
+    sim = Simulation(damping=0.7)
     sim.add_discs(pos, radius, density=2650.0)
     sim.set_linear(emod=1e8, kratio=2.5, fric=0.5)
     sim.add_wall((0.0, 0.0), (1.0, 0.0))  # left
@@ -41,7 +42,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--width", type=float, default=0.04, help="box width [m]")
     ap.add_argument("--height", type=float, default=0.08, help="box height [m]")
     ap.add_argument("--rmin", type=float, default=0.4e-3, help="smallest radius [m]")
-    ap.add_argument("--strain", type=float, default=0.04, help="final axial strain")
+    ap.add_argument("--strain", type=float, default=0.35, help="final axial strain")
     ap.add_argument("--seed", type=int, default=1)
     args = ap.parse_args(argv)
 
@@ -49,30 +50,27 @@ def main(argv: list[str] | None = None) -> None:
     sim = build_packing(args.width, args.height, args.rmin, 1.66, args.seed)
     print(f"gbmpp demo: {sim.n_particles} discs, box {args.width * 1e3:.0f} x "
           f"{args.height * 1e3:.0f} mm, linear contacts E* = 100 MPa, mu = 0.5")
-    # settle under gravity, then bring the top platen down onto the packing
-    sim.run(20000)
-    top = sim.positions[:, 1] + sim.radii
     width = sim.wall(1)["point"][0] - sim.wall(0)["point"][0]
-    sim._core.set_wall_point(3, np.array([0.0, top.max()]))
-    sim.run(2000)
     h0 = sim.wall(3)["point"][1] - sim.wall(2)["point"][1]
-    speed = 0.05  # m/s: strain rate 0.6 /s, quasi-static for this soft packing
+    speed = 0.1  # m/s, a strain rate of ~1.3 /s: ~400 wave transits over the test
     sim.set_wall_velocity(3, (0.0, -speed))
-    n_rows = 20
-    steps_total = int(args.strain * h0 / speed / sim.timestep)
-    chunk = max(1, steps_total // n_rows)
+    n_rows = 25
     print(f"{'axial strain':>14} {'axial stress [kPa]':>20} {'lateral stress [kPa]':>22}")
-    for _ in range(n_rows):
-        sim.run(chunk)
-        h = sim.wall(3)["point"][1] - sim.wall(2)["point"][1]
-        f = sim.wall_forces()
-        axial = 0.5 * (-f[3, 1] + f[2, 1]) / width  # compression positive, per unit thickness
-        lateral = 0.5 * (-f[0, 0] + f[1, 0]) / h
+    sim.run(1)
+    e0 = sim.energy()
+    for row in range(1, n_rows + 1):
+        # run until the platen has moved to the next printed strain (the timestep may change)
+        target = h0 * (1.0 - args.strain * row / n_rows)
+        while (h := sim.wall(3)["point"][1] - sim.wall(2)["point"][1]) > target:
+            sim.run(max(1, int((h - target) / speed / sim.timestep)))
+        f = sim.wall_forces()  # force of the particles on each wall; compression positive below
+        axial = 0.5 * (f[3, 1] - f[2, 1]) / width
+        lateral = 0.5 * (f[1, 0] - f[0, 0]) / h
         print(f"{(h0 - h) / h0:14.4f} {axial / 1e3:20.2f} {lateral / 1e3:22.2f}")
     e = sim.energy()
-    stored = e["kinetic"] + e["strain"]
-    lost = e["dissipated_damping"] + e["dissipated_friction"]
-    work = e["work_boundary"] + e["work_body"]
+    stored = e["kinetic"] + e["strain"] - e0["kinetic"] - e0["strain"]
+    lost = sum(e[k] - e0[k] for k in ("dissipated_damping", "dissipated_friction"))
+    work = sum(e[k] - e0[k] for k in ("work_boundary", "work_body"))
     print(f"energy [J/m]: work in {work:.4g}, stored {stored:.4g}, dissipated {lost:.4g}, "
           f"imbalance {(work - stored - lost) / max(abs(work), 1e-30):+.2%}")
     print(f"{sim.step} steps, dt = {sim.timestep:.3g} s, "

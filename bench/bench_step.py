@@ -1,0 +1,72 @@
+"""Step throughput: particle-steps per second on standard scenes, 1 and 2 threads.
+
+Scene ``granular`` mirrors the LAMMPS deck ../shared/peers/lammps/in.gran2d: a triangular
+lattice of ~20,000 touching discs (diameter 0.5 % larger than the spacing, so every neighbour
+overlaps), randomly perturbed, between four walls, the top one moving down. Measures, never
+asserts: the figures go into bench/RESULTS.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import subprocess
+import time
+
+import numpy as np
+
+import gbmpp
+
+
+def granular_scene(nx: int, ny: int, threads: int, seed: int = 134598738) -> gbmpp.Simulation:
+    rng = np.random.default_rng(seed)
+    a = 1.0e-3  # lattice spacing [m]
+    rows = []
+    for j in range(2 * ny):
+        y = j * a * np.sqrt(3) / 2
+        x = (np.arange(nx) + 0.5 * (j % 2)) * a
+        rows.append(np.column_stack([x, np.full(nx, y)]))
+    pos = np.vstack(rows) + rng.uniform(-0.03, 0.03, size=(2 * nx * ny, 2)) * a
+    sim = gbmpp.Simulation(damping=0.7, num_threads=threads)
+    sim.add_discs(pos, 0.5 * 1.005 * a, 2650.0)
+    sim.set_linear(emod=1e9, kratio=2.5, fric=0.5)
+    x0, x1 = pos[:, 0].min() - 0.5 * a, pos[:, 0].max() + 0.5 * a
+    y0, y1 = pos[:, 1].min() - 0.5 * a, pos[:, 1].max() + 0.5 * a
+    sim.add_wall((x0, 0.0), (1.0, 0.0))
+    sim.add_wall((x1, 0.0), (-1.0, 0.0))
+    sim.add_wall((0.0, y0), (0.0, 1.0))
+    sim.add_wall((0.0, y1), (0.0, -1.0), velocity=(0.0, -0.01))
+    return sim
+
+
+def measure(sim: gbmpp.Simulation, steps: int, warmup: int) -> float:
+    sim.run(warmup)
+    t0 = time.perf_counter()
+    sim.run(steps)
+    return sim.n_particles * steps / (time.perf_counter() - t0)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--nx", type=int, default=100, help="lattice columns (N = 2·nx·ny)")
+    ap.add_argument("--ny", type=int, default=100)
+    ap.add_argument("--steps", type=int, default=3000)
+    ap.add_argument("--warmup", type=int, default=300)
+    ap.add_argument("--energy", action="store_true", help="keep energy tracking on")
+    args = ap.parse_args()
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                            text=True).stdout.strip()
+    print(f"# {time.strftime('%Y-%m-%d')} {platform.processor() or platform.machine()} "
+          f"{os.cpu_count()} cpus, commit {commit}, openmp {gbmpp.has_openmp}")
+    for threads in (1, 2):
+        sim = granular_scene(args.nx, args.ny, threads)
+        sim._core.track_energy = args.energy
+        rate = measure(sim, args.steps, args.warmup)
+        contacts = np.count_nonzero(sim.contacts()["fn"] > 0) / sim.n_particles
+        print(f"granular N={sim.n_particles} threads={threads} steps={args.steps} "
+              f"contacts/particle={contacts:.2f} particle-steps/s={rate / 1e6:.2f} M")
+
+
+if __name__ == "__main__":
+    main()

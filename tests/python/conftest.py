@@ -1,0 +1,46 @@
+"""Factories for small scenes shared by the Python tests."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import gbmpp
+
+
+def make_two_discs(gap: float = 1e-5, v0: float = 0.1, radius: float = 1e-3) -> gbmpp.Simulation:
+    sim = gbmpp.Simulation(damping=0.0)
+    sim.add_discs([[0.0, 0.0], [2 * radius + gap, 0.0]], radius, 2500.0)
+    sim.set_linear(kn=1e6, ks=0.0, fric=0.0)
+    v = sim.velocities
+    v[0, 0], v[1, 0] = v0, -v0
+    return sim
+
+
+def make_box_packing(nx: int = 20, ny: int = 20, seed: int = 1, fric: float = 0.5,
+                     threads: int | None = None) -> gbmpp.Simulation:
+    """Jittered grid of touching polydisperse discs in a box whose top wall moves down."""
+    rng = np.random.default_rng(seed)
+    pitch = 2.0e-3
+    gx, gy = np.meshgrid(np.arange(nx), np.arange(ny))
+    pos = np.column_stack([gx.ravel(), gy.ravel()]) * pitch + pitch / 2
+    pos += rng.uniform(-0.05, 0.05, size=pos.shape) * pitch
+    radius = rng.uniform(0.45, 0.55, size=len(pos)) * pitch
+    sim = gbmpp.Simulation(damping=0.7, num_threads=threads)
+    sim.add_discs(pos, radius, 2650.0)
+    sim.set_linear(emod=1e8, kratio=2.5, fric=fric)
+    sim.add_wall((0.0, 0.0), (1.0, 0.0))
+    sim.add_wall((nx * pitch, 0.0), (-1.0, 0.0))
+    sim.add_wall((0.0, 0.0), (0.0, 1.0))
+    sim.add_wall((0.0, ny * pitch), (0.0, -1.0), velocity=(0.0, -0.05))
+    return sim
+
+
+@pytest.fixture
+def two_discs() -> gbmpp.Simulation:
+    return make_two_discs()
+
+
+@pytest.fixture
+def box_packing() -> gbmpp.Simulation:
+    return make_box_packing()

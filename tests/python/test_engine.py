@@ -1,0 +1,102 @@
+"""The engine through the Python API: dynamics, views, walls, energy, determinism."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import make_box_packing
+
+import gbmpp
+
+
+def test_import_and_version():
+    assert gbmpp.__version__.count(".") == 2
+    assert isinstance(gbmpp.has_openmp, bool)
+
+
+def test_two_disc_collision_duration(two_discs):
+    sim = two_discs
+    m = sim.masses[0]
+    expected = np.pi * np.sqrt(0.5 * m / 1e6)  # π·√(m_eff/kn), m_eff = m/2
+    sim.timestep = expected / 400
+    in_contact = 0
+    for _ in range(2000):
+        sim.run(1)
+        c = sim.contacts()
+        in_contact += int(c["fn"].size > 0 and c["fn"][0] > 0)
+    assert in_contact * expected / 400 == pytest.approx(expected, rel=0.01)
+    assert sim.velocities[0, 0] == pytest.approx(-0.1, rel=1e-3)  # elastic rebound
+
+
+def test_views_share_engine_memory(two_discs):
+    sim = two_discs
+    a, b = sim.positions, sim.positions
+    assert np.shares_memory(a, b)
+    a[1, 0] -= 1.5e-5  # push the discs together through the view: overlap 0.5e-5 m
+    assert sim.positions[1, 0] == a[1, 0]
+    sim.run(0)
+    assert sim.contacts()["fn"][0] == pytest.approx(1e6 * 0.5e-5, rel=1e-9)
+    assert not sim.forces.flags.writeable
+    with pytest.raises(ValueError):
+        sim.radii[0] = 1.0  # read-only: radius changes go through set_radii (mass follows)
+
+
+def test_stale_view_after_resize_is_harmless(two_discs):
+    sim = two_discs
+    old = sim.positions
+    sim.add_discs([[1.0, 1.0]], 1e-3, 2500.0)
+    old[:] = 123.0  # writes into retired memory, never into freed memory
+    assert sim.n_particles == 3
+    assert np.all(sim.positions[:2] != 123.0)
+
+
+def test_disc_on_wall_carries_its_weight():
+    sim = gbmpp.Simulation(gravity=(0.0, -9.81))
+    sim.add_discs([[0.0, 1.1e-3]], 1e-3, 2650.0)
+    sim.set_linear(kn=1e7, ks=4e6, fric=0.5)
+    sim.add_wall((0.0, 0.0), (0.0, 1.0), fric=0.5)
+    sim.run(100000)
+    weight = sim.masses[0] * 9.81
+    assert sim.wall_forces()[0, 1] == pytest.approx(-weight, rel=1e-6)
+
+
+def test_energy_balance_of_damped_compression(box_packing):
+    """Work in = change of stored energy + dissipation, within 1 % of the work."""
+    sim = box_packing
+    # the jittered start holds strain energy and releases it violently (leapfrog errors of a few
+    # % at 0.8 x the limit); let it settle, then balance the quasi-static compression
+    sim.run(5000)
+
+    def totals():
+        e = sim.energy()
+        return (e["work_boundary"] + e["work_body"], e["kinetic"] + e["strain"],
+                e["dissipated_damping"] + e["dissipated_friction"], e["dissipated_friction"])
+
+    w0, s0, d0, f0 = totals()
+    sim.run(25000)
+    w1, s1, d1, friction = totals()
+    work = w1 - w0
+    assert work > 0 and friction > f0
+    assert abs(work - (s1 - s0) - (d1 - d0)) < 0.01 * work
+
+
+def test_run_split_equals_run_whole():
+    a, b = make_box_packing(seed=3), make_box_packing(seed=3)
+    a.run(4000)
+    b.run(1500)
+    _ = b.positions  # taking a view between runs must not change the trajectory
+    b.run(2500)
+    assert np.array_equal(a.positions, b.positions)
+    assert np.array_equal(a.velocities, b.velocities)
+    assert a.energy() == b.energy()
+
+
+@pytest.mark.skipif(not gbmpp.has_openmp, reason="built without OpenMP")
+def test_thread_count_does_not_change_results():
+    a = make_box_packing(nx=60, ny=60, seed=5, threads=1)
+    b = make_box_packing(nx=60, ny=60, seed=5, threads=2)
+    a.run(3000)
+    b.run(3000)
+    assert np.array_equal(a.positions, b.positions)
+    assert np.array_equal(a.wall_forces(), b.wall_forces())
+    assert a.energy() == b.energy()
