@@ -260,6 +260,8 @@ void export_simulation(py::module_& m) {
     d["work_body"] = e.work_body;
     d["dissipated_damping"] = e.dissipated_damping;
     d["dissipated_friction"] = e.dissipated_friction;
+    d["strain_bond"] = e.strain_bond;
+    d["dissipated_bond"] = e.dissipated_bond;
     return d;
   });
 
@@ -350,6 +352,99 @@ void export_simulation(py::module_& m) {
              return view(self, s.particles.fixity.data(), {n_of(s)}, w);
            },
            false, "(N,) uint8, bits 1: fix vx, 2: fix vy, 4: fix spin (read-only; use set_fixity)");
+
+  c.def(
+      "add_parallel_bonds",
+      [](Simulation& s, std::vector<gbm::Tag> a, std::vector<gbm::Tag> b, std::vector<double> kn,
+         std::vector<double> ks, std::vector<double> ten, std::vector<double> coh,
+         std::vector<double> tan_fa, std::vector<double> rmul, std::vector<double> mcf) {
+        const std::size_t n = a.size();
+        for (const auto* v : {&kn, &ks, &ten, &coh, &tan_fa, &rmul, &mcf})
+          if (v->size() != n)
+            gbm::fail_input("every bond parameter array must have one value per bond (", n, ")");
+        std::vector<gbm::BondParams> p(n);
+        for (std::size_t k = 0; k < n; ++k) {
+          p[k].kn = kn[k];
+          p[k].ks = ks[k];
+          p[k].ten = ten[k];
+          p[k].coh = coh[k];
+          p[k].tan_fa = tan_fa[k];
+          p[k].mcf = mcf[k];
+        }
+        s.add_parallel_bonds(a, b, p, rmul);
+      },
+      py::arg("tags_a"), py::arg("tags_b"), py::arg("pb_kn"), py::arg("pb_ks"), py::arg("pb_ten"),
+      py::arg("pb_coh"), py::arg("tan_pb_fa"), py::arg("pb_rmul"), py::arg("pb_mcf"));
+  c.def("pairs_within_gap", [](Simulation& s, double gap) {
+    std::vector<gbm::Tag> a, b;
+    s.pairs_within_gap(gap, a, b);
+    return py::make_tuple(copy_of(a), copy_of(b));
+  });
+  c.def("rows_of", [](const Simulation& s, std::vector<gbm::Tag> tags) {
+    std::vector<Index> rows(tags.size());
+    for (std::size_t k = 0; k < tags.size(); ++k) rows[k] = s.particles.index_of(tags[k]);
+    return copy_of(rows);
+  });
+  c.def("bonds", [](const Simulation& s) {
+    const gbm::BondTable& B = s.bonds();
+    std::vector<double> area(B.size()), radius(B.size()), inertia(B.size());
+    for (Index b = 0; b < B.size(); ++b) {
+      area[b] = B.section[b].area;
+      radius[b] = B.section[b].radius;
+      inertia[b] = B.section[b].inertia;
+    }
+    py::dict d;
+    d["tag_a"] = copy_of(B.ta);
+    d["tag_b"] = copy_of(B.tb);
+    d["fn"] = copy_of(B.fn);
+    d["fs"] = copy_of(B.fs);
+    d["moment"] = copy_of(B.m);
+    d["state"] = copy_of(B.state);
+    d["area"] = copy_of(area);
+    d["radius"] = copy_of(radius);
+    d["inertia"] = copy_of(inertia);
+    return d;
+  });
+  c.def("cracks", [](const Simulation& s) {
+    const auto& ev = s.cracks();
+    const std::size_t n = ev.size();
+    py::array_t<std::int64_t> step(n), ta(n), tb(n);
+    py::array_t<double> time(n), x(n), y(n), angle(n), energy(n);
+    py::array_t<std::uint8_t> family(n), mode(n);
+    py::array_t<std::int32_t> ga(n), gb(n), ma(n), mb(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      step.mutable_at(k) = ev[k].step;
+      time.mutable_at(k) = ev[k].time;
+      x.mutable_at(k) = ev[k].x;
+      y.mutable_at(k) = ev[k].y;
+      ta.mutable_at(k) = ev[k].tag_a;
+      tb.mutable_at(k) = ev[k].tag_b;
+      family.mutable_at(k) = ev[k].family;
+      mode.mutable_at(k) = ev[k].mode;
+      angle.mutable_at(k) = ev[k].angle;
+      ga.mutable_at(k) = ev[k].grain_a;
+      gb.mutable_at(k) = ev[k].grain_b;
+      ma.mutable_at(k) = ev[k].mineral_a;
+      mb.mutable_at(k) = ev[k].mineral_b;
+      energy.mutable_at(k) = ev[k].energy;
+    }
+    py::dict d;
+    d["step"] = step;
+    d["time"] = time;
+    d["x"] = x;
+    d["y"] = y;
+    d["tag_a"] = ta;
+    d["tag_b"] = tb;
+    d["family"] = family;
+    d["mode"] = mode;
+    d["angle"] = angle;
+    d["grain_a"] = ga;
+    d["grain_b"] = gb;
+    d["mineral_a"] = ma;
+    d["mineral_b"] = mb;
+    d["energy"] = energy;
+    return d;
+  });
 
   m.def(
       "linear_single",

@@ -127,6 +127,108 @@ Real Simulation::skin() const {
   return particles.size() > 0 ? 0.2 * particles.radius.minCoeff() : 0.0;
 }
 
+void Simulation::add_parallel_bonds(const std::vector<Tag>& a, const std::vector<Tag>& b,
+                                    const std::vector<BondParams>& params,
+                                    const std::vector<Real>& rmul) {
+  const std::size_t nb = a.size();
+  if (b.size() != nb || params.size() != nb || rmul.size() != nb)
+    fail_input("bond arrays must have the same length: tags_a ", a.size(), ", tags_b ", b.size(),
+               ", parameters ", params.size(), ", pb_rmul ", rmul.size());
+  std::vector<std::uint64_t> keys;
+  keys.reserve(nb + bonds_.ta.size());
+  for (std::size_t k = 0; k < nb; ++k) {
+    particles.index_of(a[k]);  // throws for a missing tag
+    particles.index_of(b[k]);
+    if (a[k] == b[k]) fail_input("bond ", k, " joins particle tag ", a[k], " to itself");
+    const BondParams& p = params[k];
+    const auto check = [k](const char* name, Real v) {
+      if (!(v >= 0.0) || !std::isfinite(v))
+        fail_input(name, "[", k, "] = ", v, " is not allowed: it must be finite and >= 0");
+    };
+    check("pb_kn", p.kn);
+    check("pb_ks", p.ks);
+    check("pb_ten", p.ten);
+    check("pb_coh", p.coh);
+    check("tan(pb_fa)", p.tan_fa);
+    check("pb_mcf", p.mcf);
+    if (p.mcf > 1.0) fail_input("pb_mcf[", k, "] = ", p.mcf, " is not allowed: it must lie in [0, 1]");
+    if (!(rmul[k] > 0.0) || !std::isfinite(rmul[k]))
+      fail_input("pb_rmul[", k, "] = ", rmul[k], " is not allowed: it must be finite and > 0");
+    keys.push_back(pair_key(a[k], b[k]));
+  }
+  for (Index k = 0; k < bonds_.size(); ++k)
+    if (bonds_.state[k] == kBonded) keys.push_back(pair_key(bonds_.ta[k], bonds_.tb[k]));
+  std::sort(keys.begin(), keys.end());
+  const auto dup = std::adjacent_find(keys.begin(), keys.end());
+  if (dup != keys.end())
+    fail_input("particle tags ", (*dup >> 32), " and ", (*dup & 0xffffffffu),
+               " would get two parallel bonds: one bond per pair is allowed");
+  for (std::size_t k = 0; k < nb; ++k) {
+    const Index ia = particles.index_of(a[k]), ib = particles.index_of(b[k]);
+    const bool swap = ia > ib;
+    bonds_.ta.push_back(swap ? b[k] : a[k]);
+    bonds_.tb.push_back(swap ? a[k] : b[k]);
+    bonds_.i.push_back(swap ? ib : ia);
+    bonds_.j.push_back(swap ? ia : ib);
+    bonds_.params.push_back(params[k]);
+    bonds_.section.push_back(BondSection::of(rmul[k], particles.radius[ia], particles.radius[ib],
+                                             model.thickness));
+    bonds_.fn.push_back(0.0);
+    bonds_.fs.push_back(0.0);
+    bonds_.m.push_back(0.0);
+    bonds_.state.push_back(kBonded);
+  }
+  invalidate_lists();
+}
+
+void Simulation::pairs_within_gap(Real gap, std::vector<Tag>& a, std::vector<Tag>& b) {
+  require_non_negative("gap", gap);
+  std::vector<Index> first, second;
+  CellGrid grid;
+  build_pairs(particles.pos, particles.radius, gap, grid, first, second);
+  a.clear();
+  b.clear();
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    const Real d = (particles.pos.row(second[k]) - particles.pos.row(first[k])).norm();
+    if (d - particles.radius[first[k]] - particles.radius[second[k]] <= gap) {
+      const Tag ta = particles.tag[first[k]], tb = particles.tag[second[k]];
+      a.push_back(std::min(ta, tb));
+      b.push_back(std::max(ta, tb));
+    }
+  }
+}
+
+void Simulation::refresh_bonds(Index n) {
+  // drop failed bonds and bonds whose particle was removed; refresh rows from tags
+  BondTable& B = bonds_;
+  keep_.assign(static_cast<std::size_t>(B.size()), 0);
+  for (Index b = 0; b < B.size(); ++b) {
+    const Tag ta = B.ta[b], tb = B.tb[b];
+    const bool alive = ta < static_cast<Tag>(particles.rtag.size()) &&
+                       tb < static_cast<Tag>(particles.rtag.size()) && particles.rtag[ta] >= 0 &&
+                       particles.rtag[tb] >= 0;
+    keep_[b] = (B.state[b] == kBonded && alive) ? 1 : 0;
+    if (alive) {
+      B.i[b] = particles.rtag[ta];
+      B.j[b] = particles.rtag[tb];
+    }
+  }
+  B.compact(keep_);
+  B.adj_start.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (Index b = 0; b < B.size(); ++b) {
+    ++B.adj_start[B.i[b] + 1];
+    ++B.adj_start[B.j[b] + 1];
+  }
+  for (Index k = 0; k < n; ++k) B.adj_start[k + 1] += B.adj_start[k];
+  B.adj.resize(2 * static_cast<std::size_t>(B.size()));
+  std::vector<Index>& cursor = grid_.cursor;
+  cursor.assign(B.adj_start.begin(), B.adj_start.end() - 1);
+  for (Index b = 0; b < B.size(); ++b) {
+    B.adj[cursor[B.i[b]]++] = 2 * b;
+    B.adj[cursor[B.j[b]]++] = 2 * b + 1;
+  }
+}
+
 // ---------------------------------------------------------------- timestep
 
 Real Simulation::stability_limit() {
@@ -252,6 +354,8 @@ void Simulation::rebuild() {
     }
   }
 
+  refresh_bonds(n);
+
   // disc–wall candidates
   WallContactTable& W = wall_contacts_;
   W.p.clear();
@@ -298,6 +402,17 @@ void Simulation::rebuild() {
   }
   for (Index c = 0; c < nw; ++c)
     bound_.add_wall(W.p[c], walls[W.w[c]].normal, W.kn[c], W.ks[c], P.radius[W.p[c]]);
+  const BondTable& B = bonds_;
+  for (Index b = 0; b < B.size(); ++b) {
+    const Index a = B.i[b], c = B.j[b];
+    Vec2 d = (P.pos.row(c) - P.pos.row(a)).transpose();
+    const Real len = d.norm();
+    const Vec2 nrm = len > 0.0 ? Vec2(d / len) : Vec2(1.0, 0.0);
+    const BondParams& p = B.params[b];
+    const BondSection& sec = B.section[b];
+    bound_.add_pair(a, c, nrm, p.kn * sec.area, p.ks * sec.area, p.kn * sec.inertia,
+                    P.radius[a], P.radius[c]);
+  }
   dt_limit_ = bound_.limit();
 
   lists_valid_ = true;
@@ -378,7 +493,10 @@ void Simulation::compute_forces(Real dt) {
     chunk_b_[ch] = friction;
   }
 
-  // gather: each particle sums its contacts in ascending contact order (deterministic)
+  Real bond_strain = 0.0, bond_broken = 0.0;
+  compute_bond_forces(dt, track, bond_strain, bond_broken);
+
+  // gather: each particle sums its contacts, then its bonds, in ascending order (deterministic)
   const Real gx = model.gravity.x(), gy = model.gravity.y();
   Real* pf = P.force.data();
   Real* pm = P.moment.data();
@@ -388,6 +506,12 @@ void Simulation::compute_forces(Real dt) {
   const Real* fy = C.fy.data();
   const Real* mi = C.mi.data();
   const Real* mj = C.mj.data();
+  const Index* badj = bonds_.adj.data();
+  const Index* bstart = bonds_.adj_start.data();
+  const Real* bfx = bonds_.fx.data();
+  const Real* bfy = bonds_.fy.data();
+  const Real* bmi = bonds_.mi.data();
+  const Real* bmj = bonds_.mj.data();
 #pragma omp parallel for schedule(static) num_threads(threads_) if (n > 4096)
   for (Index k = 0; k < n; ++k) {
     Real sx = P.mass[k] * gx, sy = P.mass[k] * gy, sm = 0.0;
@@ -401,6 +525,18 @@ void Simulation::compute_forces(Real dt) {
         sx -= fx[c];
         sy -= fy[c];
         sm += mi[c];
+      }
+    }
+    for (Index e = bstart[k]; e < bstart[k + 1]; ++e) {
+      const Index b = badj[e] >> 1;
+      if (badj[e] & 1) {
+        sx += bfx[b];
+        sy += bfy[b];
+        sm += bmj[b];
+      } else {
+        sx -= bfx[b];
+        sy -= bfy[b];
+        sm += bmi[b];
       }
     }
     pf[2 * k] = sx;
@@ -453,7 +589,10 @@ void Simulation::compute_forces(Real dt) {
   if (track) {
     strain_pending_ = sum_in_order(chunk_a_, nchunk) + wall_strain;
     energy_.dissipated_friction += sum_in_order(chunk_b_, nchunk) + wall_friction;
+    strain_bond_pending_ = bond_strain;
   }
+  energy_.dissipated_bond += bond_broken;  // always: a failure is rare and never repeated
+  log_fresh_breaks();
 
   // a non-finite force stops the run before it can reach the positions
   for (Index k = 0; k < n; ++k) {
@@ -465,6 +604,95 @@ void Simulation::compute_forces(Real dt) {
     }
   }
   forces_valid_ = true;
+}
+
+void Simulation::compute_bond_forces(Real dt, bool track, Real& strain, Real& broken) {
+  BondTable& B = bonds_;
+  const Index nb = B.size();
+  const Index nchunk = n_chunks(nb);
+  chunk_e_.assign(static_cast<std::size_t>(nchunk), 0.0);
+  chunk_f_.assign(static_cast<std::size_t>(nchunk), 0.0);
+  if (B.fx.size() != static_cast<std::size_t>(nb)) {
+    for (auto* v : {&B.fx, &B.fy, &B.mi, &B.mj, &B.released}) v->assign(nb, 0.0);
+    B.fresh.assign(nb, 0);
+  }
+  const Real* px = particles.pos.data();
+  const Real* pv = particles.vel.data();
+  const Real* pw = particles.spin.data();
+  const Real* pr = particles.radius.data();
+#pragma omp parallel for schedule(static) num_threads(threads_) if (nchunk > 1)
+  for (Index ch = 0; ch < nchunk; ++ch) {
+    Real e = 0.0, lost = 0.0;
+    const Index b1 = std::min(nb, (ch + 1) * kChunk);
+    for (Index b = ch * kChunk; b < b1; ++b) {
+      if (B.state[b] != kBonded) continue;  // failed, waiting for compaction: no force
+      const Index i = B.i[b], j = B.j[b];
+      const Real dx = px[2 * j] - px[2 * i], dy = px[2 * j + 1] - px[2 * i + 1];
+      const Real d = std::sqrt(dx * dx + dy * dy);
+      const Real nx = d > 0.0 ? dx / d : 1.0, ny = d > 0.0 ? dy / d : 0.0;
+      const Real gap = d - pr[i] - pr[j];
+      const Real ai = pr[i] + 0.5 * gap, aj = pr[j] + 0.5 * gap;
+      const Real dvx = pv[2 * j] - pv[2 * i], dvy = pv[2 * j + 1] - pv[2 * i + 1];
+      const Real vn = dvx * nx + dvy * ny;
+      const Real vt = -dvx * ny + dvy * nx - pw[j] * aj - pw[i] * ai;
+      const BondUpdate u = ParallelBondEvaluator::update(vn * dt, vt * dt, (pw[j] - pw[i]) * dt,
+                                                         B.fn[b], B.fs[b], B.m[b], B.params[b],
+                                                         B.section[b]);
+      B.fn[b] = u.fn;
+      B.fs[b] = u.fs;
+      B.m[b] = u.m;
+      B.fx[b] = u.fn * nx - u.fs * ny;
+      B.fy[b] = u.fn * ny + u.fs * nx;
+      B.mi[b] = -ai * u.fs - u.m;
+      B.mj[b] = -aj * u.fs + u.m;
+      if (u.state != kBonded) {
+        B.state[b] = u.state;
+        B.fresh[b] = 1;
+        B.released[b] = u.energy;
+        lost += u.energy;
+      } else if (track) {
+        e += u.energy;
+      }
+    }
+    chunk_e_[ch] = e;
+    chunk_f_[ch] = lost;
+  }
+  strain = sum_in_order(chunk_e_, nchunk);
+  broken = sum_in_order(chunk_f_, nchunk);
+}
+
+void Simulation::log_fresh_breaks() {
+  BondTable& B = bonds_;
+  const ParticleState& P = particles;
+  for (Index b = 0; b < B.size(); ++b) {
+    if (!B.fresh[b]) continue;
+    B.fresh[b] = 0;
+    const Index i = B.i[b], j = B.j[b];
+    const Vec2 d = (P.pos.row(j) - P.pos.row(i)).transpose();
+    const Real len = d.norm();
+    const Vec2 n = len > 0.0 ? Vec2(d / len) : Vec2(1.0, 0.0);
+    const Real ai = P.radius[i] + 0.5 * (len - P.radius[i] - P.radius[j]);
+    CrackEvent ev;
+    ev.step = step_;
+    ev.time = time_;
+    ev.x = P.pos(i, 0) + ai * n.x();
+    ev.y = P.pos(i, 1) + ai * n.y();
+    ev.tag_a = B.ta[b];
+    ev.tag_b = B.tb[b];
+    ev.family = kParallelBond;
+    ev.mode = B.state[b] == kBrokeTension ? kTension : kShear;
+    // the crack runs across the bond: along t̂ = ẑ × n̂
+    Real ang = std::atan2(n.x(), -n.y());
+    if (ang < 0.0) ang += 3.14159265358979323846;
+    if (ang >= 3.14159265358979323846) ang -= 3.14159265358979323846;
+    ev.angle = ang;
+    ev.grain_a = P.grain[i];
+    ev.grain_b = P.grain[j];
+    ev.mineral_a = P.mineral[i];
+    ev.mineral_b = P.mineral[j];
+    ev.energy = B.released[b];
+    cracks_.push_back(ev);
+  }
 }
 
 // ---------------------------------------------------------------- integration
@@ -562,6 +790,7 @@ void Simulation::integrate(Real dt) {
   if (track) {
     energy_.kinetic = sum_in_order(chunk_a_, nchunk);
     energy_.strain = strain_pending_;
+    energy_.strain_bond = strain_bond_pending_;
     energy_.dissipated_damping += sum_in_order(chunk_b_, nchunk);
     energy_.work_body += sum_in_order(chunk_c_, nchunk);
     energy_.work_boundary += sum_in_order(chunk_d_, nchunk);

@@ -5,7 +5,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "gbm/bonds/bond_table.hpp"
 #include "gbm/contacts/neighbor_list.hpp"
+#include "gbm/core/cracks.hpp"
 #include "gbm/core/model.hpp"
 #include "gbm/core/state.hpp"
 #include "gbm/integrate/timestep.hpp"
@@ -43,11 +45,13 @@ struct WallContactTable {
 /// the others are totals since the start. Balance: kinetic + strain + dissipated_* − work_* ≈ const.
 struct Energy {
   Real kinetic = 0.0;              ///< translational + rotational, time-centred velocities
-  Real strain = 0.0;               ///< stored in contact springs
+  Real strain = 0.0;               ///< stored in contact springs (linear contacts and walls)
+  Real strain_bond = 0.0;          ///< stored in intact parallel bonds
   Real work_boundary = 0.0;        ///< done on the particles by walls and prescribed velocities
   Real work_body = 0.0;            ///< done by gravity
   Real dissipated_damping = 0.0;   ///< removed by local damping
   Real dissipated_friction = 0.0;  ///< removed by Coulomb slip (and springs reset on separation)
+  Real dissipated_bond = 0.0;      ///< strain energy of bonds at the moment they failed
 };
 
 class Simulation {
@@ -89,11 +93,20 @@ class Simulation {
   void set_skin(Real s);
   void set_safety(Real s);
 
+  /// Install parallel bonds between tag pairs (validated first: nothing half-installed). rmul is
+  /// pb_rmul per bond. Bonds start unloaded at the current geometry.
+  void add_parallel_bonds(const std::vector<Tag>& a, const std::vector<Tag>& b,
+                          const std::vector<BondParams>& params, const std::vector<Real>& rmul);
+  /// Tag pairs (a < b) whose gap d − R_a − R_b is at most `gap` (m): candidates for bonding.
+  void pairs_within_gap(Real gap, std::vector<Tag>& a, std::vector<Tag>& b);
+
   /// Make the lists and forces current without stepping (for inspection).
   void refresh();
 
   const ContactTable& contacts() const { return contacts_; }
   const WallContactTable& wall_contacts() const { return wall_contacts_; }
+  const BondTable& bonds() const { return bonds_; }
+  const std::vector<CrackEvent>& cracks() const { return cracks_; }
   const Energy& energy() const { return energy_; }
   std::int64_t step() const { return step_; }
   Real time() const { return time_; }
@@ -112,7 +125,14 @@ class Simulation {
   Real max_displacement_since_build() const;
   Real nominal_limit() const;
 
+  void compute_bond_forces(Real dt, bool track, Real& strain, Real& broken);
+  void log_fresh_breaks();
+  void refresh_bonds(Index n);
+
   ContactTable contacts_;
+  BondTable bonds_;
+  std::vector<CrackEvent> cracks_;
+  std::vector<std::uint8_t> keep_;  // scratch for compaction
   WallContactTable wall_contacts_;
   CellGrid grid_;
   StiffnessBound bound_;
@@ -121,6 +141,8 @@ class Simulation {
   std::vector<Real> chunk_a_, chunk_b_, chunk_c_, chunk_d_;  // deterministic partial sums
   Energy energy_;
   Real strain_pending_ = 0.0;  // strain energy of the last force evaluation
+  Real strain_bond_pending_ = 0.0;
+  std::vector<Real> chunk_e_, chunk_f_;
   Real dt_ = 0.0;              // timestep in use
   Real dt_prev_ = 0.0;         // timestep of the previous drift (0 before the first step)
   Real dt_limit_ = 0.0;        // stability limit at the last rebuild

@@ -12,6 +12,10 @@ from collections.abc import Sequence
 import numpy as np
 
 from gbmpp import _core
+from gbmpp.bonds import ParallelBond
+
+FAMILIES = ("parallel_bond", "smooth_joint")
+MODES = {1: "tension", 2: "shear"}
 
 ArrayLike = np.ndarray | Sequence[float] | float
 
@@ -118,6 +122,50 @@ class Simulation:
             if emod is None or kratio is None:
                 raise ValueError("the deformability method needs both emod (Pa) and kratio")
             self._core.set_linear_deformability(float(emod), float(kratio), float(fric))
+
+    def add_parallel_bonds(self, tags_a: ArrayLike, tags_b: ArrayLike, bond: ParallelBond) -> int:
+        """Install parallel bonds between the tag pairs; they start unloaded. Returns the count."""
+        a = np.atleast_1d(np.asarray(tags_a, dtype=np.int64))
+        b = np.atleast_1d(np.asarray(tags_b, dtype=np.int64))
+        if a.shape != b.shape or a.ndim != 1:
+            raise ValueError(f"tags_a {a.shape} and tags_b {b.shape} must be 1-D and equally long")
+        radii = self.radii
+        r_a = radii[self._core.rows_of(a.tolist())]
+        r_b = radii[self._core.rows_of(b.tolist())]
+        kn, ks = bond.stiffness(r_a, r_b)
+        n = len(a)
+        full = lambda v: [float(v)] * n  # noqa: E731
+        self._core.add_parallel_bonds(
+            a.tolist(), b.tolist(), list(map(float, kn)), list(map(float, ks)),
+            full(bond.pb_ten), full(bond.pb_coh), full(np.tan(np.radians(bond.pb_fa))),
+            full(bond.pb_rmul), full(bond.pb_mcf),
+        )
+        return n
+
+    def bond_contacts(self, bond: ParallelBond, gap: float = 0.0) -> int:
+        """Bond every pair with gap <= ``gap`` [m] (PFC ``bond gap``); returns the count."""
+        a, b = self._core.pairs_within_gap(float(gap))
+        return self.add_parallel_bonds(a, b, bond) if len(a) else 0
+
+    def bonds(self) -> dict[str, np.ndarray]:
+        """Copy of the bond table: tags, forces (F̄n compression-positive), moment, pb_state
+        (3 bonded, 1 broke in tension, 2 in shear; failed bonds leave at the next rebuild)."""
+        return dict(self._core.bonds())
+
+    def cracks(self) -> dict[str, np.ndarray]:
+        """Crack events as numpy columns: step, time, x, y, tag_a, tag_b, family (0 parallel bond,
+        1 smooth joint), mode (1 tension, 2 shear), angle of the crack line [rad], grain and
+        mineral ids of both particles, energy released [J]."""
+        return dict(self._core.cracks())
+
+    def crack_counts(self) -> dict[str, int]:
+        """Number of cracks so far by family and mode, e.g. ``parallel_bond_tension``."""
+        c = self._core.cracks()
+        out = {"total": int(len(c["step"]))}
+        for f, fam in enumerate(FAMILIES):
+            for m, mode in MODES.items():
+                out[f"{fam}_{mode}"] = int(np.count_nonzero((c["family"] == f) & (c["mode"] == m)))
+        return out
 
     def set_wall_velocity(self, wall: int, velocity: ArrayLike) -> None:
         self._core.set_wall_velocity(int(wall), _as_vec2(velocity, "velocity"))

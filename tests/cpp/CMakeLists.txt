@@ -5,6 +5,7 @@ add_executable(gbm_tests
   test_neighbor_list.cpp
   test_dynamics.cpp
   test_timestep.cpp
+  test_parallel_bond.cpp
 )
 target_link_libraries(gbm_tests PRIVATE gbm_core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(gbm_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,51 @@
+"""Parallel-bond parameters (PFC ``linearpbond`` names) and their conversion for the engine."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class ParallelBond:
+    """Micro-parameters of a parallel bond (2D, thickness t). Stresses in Pa, angles in degrees.
+
+    Stiffness is given either directly (``pb_kn``, ``pb_ks`` in Pa/m) or by the deformability
+    method (``pb_emod`` Ē* in Pa and ``pb_kratio`` κ̄*: k̄n = Ē*/(R1 + R2), k̄s = k̄n/κ̄*).
+    """
+
+    pb_ten: float
+    pb_coh: float
+    pb_fa: float = 0.0
+    pb_kn: float | None = None
+    pb_ks: float | None = None
+    pb_emod: float | None = None
+    pb_kratio: float | None = None
+    pb_rmul: float = 1.0
+    pb_mcf: float = 1.0
+
+    def __post_init__(self) -> None:
+        direct = self.pb_kn is not None or self.pb_ks is not None
+        deform = self.pb_emod is not None or self.pb_kratio is not None
+        if direct == deform:
+            raise ValueError("a parallel bond needs pb_kn and pb_ks, or pb_emod and pb_kratio")
+        if direct and (self.pb_kn is None or self.pb_ks is None):
+            raise ValueError("pb_kn and pb_ks must both be given")
+        if deform:
+            if self.pb_emod is None or self.pb_kratio is None:
+                raise ValueError("pb_emod and pb_kratio must both be given")
+            if not self.pb_emod > 0:
+                raise ValueError(f"pb_emod = {self.pb_emod} is not allowed: it must be > 0 Pa")
+            if not self.pb_kratio > 0:
+                raise ValueError(f"pb_kratio = {self.pb_kratio} is not allowed: it must be > 0")
+        if not 0.0 <= self.pb_fa < 90.0:
+            raise ValueError(f"pb_fa = {self.pb_fa} is not allowed: it must lie in [0, 90) deg")
+
+    def stiffness(self, r_a: np.ndarray, r_b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Per-bond (k̄n, k̄s) in Pa/m for bonds between discs of radii r_a, r_b [m]."""
+        if self.pb_emod is not None and self.pb_kratio is not None:
+            kn = self.pb_emod / (np.asarray(r_a) + np.asarray(r_b))
+            return kn, kn / self.pb_kratio
+        n = np.broadcast(r_a, r_b).shape
+        return np.full(n, float(self.pb_kn)), np.full(n, float(self.pb_ks))
