@@ -40,6 +40,25 @@ def granular_scene(nx: int, ny: int, threads: int, seed: int = 134598738) -> gbm
     return sim
 
 
+def bonded_scene(nx: int, ny: int, threads: int, seed: int = 134598738) -> gbmpp.Simulation:
+    """The LAMMPS ``in.bpm2d_ucs`` geometry: the lattice above with touching discs, every
+    nearest-neighbour pair bonded (~3 bonds per disc), no walls (rows are not yet platens)."""
+    rng = np.random.default_rng(seed)
+    a = 1.0e-3
+    rows = []
+    for j in range(2 * ny):
+        x = (np.arange(nx) + 0.5 * (j % 2)) * a
+        rows.append(np.column_stack([x, np.full(nx, j * a * np.sqrt(3) / 2)]))
+    pos = np.vstack(rows)
+    sim = gbmpp.Simulation(damping=0.7, num_threads=threads)
+    sim.add_discs(pos, 0.5 * a, 2650.0)
+    sim.set_linear(emod=1e9, kratio=2.5, fric=0.5)
+    sim.bond_contacts(gbmpp.ParallelBond(pb_emod=1e9, pb_kratio=2.5, pb_ten=1e12, pb_coh=1e12),
+                      gap=1e-3 * a)
+    sim.velocities[:] = rng.normal(0.0, 1e-3, size=(sim.n_particles, 2))
+    return sim
+
+
 def measure(sim: gbmpp.Simulation, steps: int, warmup: int) -> float:
     sim.run(warmup)
     t0 = time.perf_counter()
@@ -66,6 +85,13 @@ def main() -> None:
         contacts = np.count_nonzero(sim.contacts()["fn"] > 0) / sim.n_particles
         print(f"granular N={sim.n_particles} threads={threads} steps={args.steps} "
               f"contacts/particle={contacts:.2f} particle-steps/s={rate / 1e6:.2f} M")
+    for threads in (1, 2):
+        sim = bonded_scene(args.nx, args.ny, threads)
+        sim._core.track_energy = args.energy
+        rate = measure(sim, args.steps, args.warmup)
+        bonds = sim.bonds()["state"].size / sim.n_particles
+        print(f"bonded N={sim.n_particles} threads={threads} steps={args.steps} "
+              f"bonds/particle={bonds:.2f} particle-steps/s={rate / 1e6:.2f} M")
 
 
 if __name__ == "__main__":
