@@ -83,8 +83,8 @@ void export_simulation(py::module_& m) {
           gbm::fail_input("radius and density must be 1-D arrays");
         const Index n = static_cast<Index>(pos.shape(0));
         if (radius.shape(0) != n || density.shape(0) != n)
-          gbm::fail_input("positions (", n, " rows), radius (", radius.shape(0),
-                          ") and density (", density.shape(0), ") must have the same length");
+          gbm::fail_input("positions (", n, " rows), radius (", radius.shape(0), ") and density (",
+                          density.shape(0), ") must have the same length");
         gbm::Vec2Array p(n, 2);
         gbm::RealArray r(n), d(n);
         for (Index k = 0; k < n; ++k) {
@@ -145,8 +145,8 @@ void export_simulation(py::module_& m) {
         if (rows.ndim() != 1) gbm::fail_input("rows must be a 1-D array of particle rows");
         for (py::ssize_t k = 0; k < rows.shape(0); ++k)
           if (rows.at(k) < 0 || rows.at(k) >= s.particles.size())
-            throw py::index_error(gbm::concat("particle row ", rows.at(k),
-                                              " is out of range 0..", s.particles.size() - 1));
+            throw py::index_error(gbm::concat("particle row ", rows.at(k), " is out of range 0..",
+                                              s.particles.size() - 1));
         for (py::ssize_t k = 0; k < rows.shape(0); ++k)
           s.particles.fixity[rows.at(k)] = static_cast<std::uint8_t>(flags);
         s.invalidate_lists();
@@ -158,8 +158,8 @@ void export_simulation(py::module_& m) {
       "add_wall",
       [](Simulation& s, const DArray& point, const DArray& normal, const DArray& velocity,
          double fric) {
-        return s.add_wall(vec2(point, "point"), vec2(normal, "normal"),
-                          vec2(velocity, "velocity"), fric);
+        return s.add_wall(vec2(point, "point"), vec2(normal, "normal"), vec2(velocity, "velocity"),
+                          fric);
       },
       py::arg("point"), py::arg("normal"), py::arg("velocity"), py::arg("fric") = 0.0);
   c.def_property_readonly("n_walls", [](const Simulation& s) { return s.walls.size(); });
@@ -224,16 +224,18 @@ void export_simulation(py::module_& m) {
     d["fric"] = p.fric;
     return d;
   });
-  c.def_property("damping", [](const Simulation& s) { return s.model.damping; },
-                 &Simulation::set_damping);
   c.def_property(
-      "gravity", [](const Simulation& s) { return py::make_tuple(s.model.gravity.x(), s.model.gravity.y()); },
+      "damping", [](const Simulation& s) { return s.model.damping; }, &Simulation::set_damping);
+  c.def_property(
+      "gravity",
+      [](const Simulation& s) { return py::make_tuple(s.model.gravity.x(), s.model.gravity.y()); },
       [](Simulation& s, const DArray& g) { s.set_gravity(vec2(g, "gravity")); });
-  c.def_property("thickness", [](const Simulation& s) { return s.model.thickness; },
-                 &Simulation::set_thickness);
+  c.def_property(
+      "thickness", [](const Simulation& s) { return s.model.thickness; },
+      &Simulation::set_thickness);
   c.def_property("skin", &Simulation::skin, &Simulation::set_skin);
-  c.def_property("safety", [](const Simulation& s) { return s.model.safety; },
-                 &Simulation::set_safety);
+  c.def_property(
+      "safety", [](const Simulation& s) { return s.model.safety; }, &Simulation::set_safety);
   c.def_property(
       "track_energy", [](const Simulation& s) { return s.model.track_energy; },
       [](Simulation& s, bool on) { s.model.track_energy = on; });
@@ -287,71 +289,84 @@ void export_simulation(py::module_& m) {
   });
 
   auto n_of = [](const Simulation& s) { return static_cast<py::ssize_t>(s.particles.size()); };
-  def_view(c, "positions",
-           [n_of](py::handle self, Simulation& s, bool w) {
-             return view(self, s.particles.pos.data(), {n_of(s), 2}, w);
-           },
-           true, "(N, 2) m, centre positions (writeable view)");
-  def_view(c, "velocities",
-           [n_of](py::handle self, Simulation& s, bool w) {
-             return view(self, s.particles.vel.data(), {n_of(s), 2}, w);
-           },
-           true, "(N, 2) m/s, velocities at t - dt/2 (writeable view)");
-  def_view(c, "forces",
-           [n_of](py::handle self, Simulation& s, bool w) {
-             return view(self, s.particles.force.data(), {n_of(s), 2}, w);
-           },
-           false, "(N, 2) N, resultant forces at t (read-only view)");
-  def_view(c, "rotations",
-           [n_of](py::handle self, Simulation& s, bool w) {
-             return view(self, s.particles.rot.data(), {n_of(s)}, w);
-           },
-           true, "(N,) rad, rotation angles (writeable view)");
-  def_view(c, "spins",
-           [n_of](py::handle self, Simulation& s, bool w) {
-             return view(self, s.particles.spin.data(), {n_of(s)}, w);
-           },
-           true, "(N,) rad/s, angular velocities at t - dt/2 (writeable view)");
-  def_view(c, "moments",
-           [n_of](py::handle self, Simulation& s, bool w) {
-             return view(self, s.particles.moment.data(), {n_of(s)}, w);
-           },
-           false, "(N,) N m, resultant moments at t (read-only view)");
-  def_view(c, "radii",
-           [n_of](py::handle self, Simulation& s, bool w) {
-             return view(self, s.particles.radius.data(), {n_of(s)}, w);
-           },
-           false, "(N,) m, radii (read-only view; use set_radii)");
-  def_view(c, "masses",
-           [n_of](py::handle self, Simulation& s, bool w) {
-             return view(self, s.particles.mass.data(), {n_of(s)}, w);
-           },
-           false, "(N,) kg, masses (read-only view)");
-  def_view(c, "inertias",
-           [n_of](py::handle self, Simulation& s, bool w) {
-             return view(self, s.particles.inertia.data(), {n_of(s)}, w);
-           },
-           false, "(N,) kg m^2, moments of inertia (read-only view)");
-  def_view(c, "tags",
-           [n_of](py::handle self, Simulation& s, bool w) {
-             return view(self, s.particles.tag.data(), {n_of(s)}, w);
-           },
-           false, "(N,) int64, stable particle tags (read-only view)");
-  def_view(c, "grains",
-           [n_of](py::handle self, Simulation& s, bool w) {
-             return view(self, s.particles.grain.data(), {n_of(s)}, w);
-           },
-           true, "(N,) int32, grain id, -1 for none (writeable view)");
-  def_view(c, "minerals",
-           [n_of](py::handle self, Simulation& s, bool w) {
-             return view(self, s.particles.mineral.data(), {n_of(s)}, w);
-           },
-           true, "(N,) int32, mineral id, -1 for none (writeable view)");
-  def_view(c, "fixity",
-           [n_of](py::handle self, Simulation& s, bool w) {
-             return view(self, s.particles.fixity.data(), {n_of(s)}, w);
-           },
-           false, "(N,) uint8, bits 1: fix vx, 2: fix vy, 4: fix spin (read-only; use set_fixity)");
+  def_view(
+      c, "positions",
+      [n_of](py::handle self, Simulation& s, bool w) {
+        return view(self, s.particles.pos.data(), {n_of(s), 2}, w);
+      },
+      true, "(N, 2) m, centre positions (writeable view)");
+  def_view(
+      c, "velocities",
+      [n_of](py::handle self, Simulation& s, bool w) {
+        return view(self, s.particles.vel.data(), {n_of(s), 2}, w);
+      },
+      true, "(N, 2) m/s, velocities at t - dt/2 (writeable view)");
+  def_view(
+      c, "forces",
+      [n_of](py::handle self, Simulation& s, bool w) {
+        return view(self, s.particles.force.data(), {n_of(s), 2}, w);
+      },
+      false, "(N, 2) N, resultant forces at t (read-only view)");
+  def_view(
+      c, "rotations",
+      [n_of](py::handle self, Simulation& s, bool w) {
+        return view(self, s.particles.rot.data(), {n_of(s)}, w);
+      },
+      true, "(N,) rad, rotation angles (writeable view)");
+  def_view(
+      c, "spins",
+      [n_of](py::handle self, Simulation& s, bool w) {
+        return view(self, s.particles.spin.data(), {n_of(s)}, w);
+      },
+      true, "(N,) rad/s, angular velocities at t - dt/2 (writeable view)");
+  def_view(
+      c, "moments",
+      [n_of](py::handle self, Simulation& s, bool w) {
+        return view(self, s.particles.moment.data(), {n_of(s)}, w);
+      },
+      false, "(N,) N m, resultant moments at t (read-only view)");
+  def_view(
+      c, "radii",
+      [n_of](py::handle self, Simulation& s, bool w) {
+        return view(self, s.particles.radius.data(), {n_of(s)}, w);
+      },
+      false, "(N,) m, radii (read-only view; use set_radii)");
+  def_view(
+      c, "masses",
+      [n_of](py::handle self, Simulation& s, bool w) {
+        return view(self, s.particles.mass.data(), {n_of(s)}, w);
+      },
+      false, "(N,) kg, masses (read-only view)");
+  def_view(
+      c, "inertias",
+      [n_of](py::handle self, Simulation& s, bool w) {
+        return view(self, s.particles.inertia.data(), {n_of(s)}, w);
+      },
+      false, "(N,) kg m^2, moments of inertia (read-only view)");
+  def_view(
+      c, "tags",
+      [n_of](py::handle self, Simulation& s, bool w) {
+        return view(self, s.particles.tag.data(), {n_of(s)}, w);
+      },
+      false, "(N,) int64, stable particle tags (read-only view)");
+  def_view(
+      c, "grains",
+      [n_of](py::handle self, Simulation& s, bool w) {
+        return view(self, s.particles.grain.data(), {n_of(s)}, w);
+      },
+      true, "(N,) int32, grain id, -1 for none (writeable view)");
+  def_view(
+      c, "minerals",
+      [n_of](py::handle self, Simulation& s, bool w) {
+        return view(self, s.particles.mineral.data(), {n_of(s)}, w);
+      },
+      true, "(N,) int32, mineral id, -1 for none (writeable view)");
+  def_view(
+      c, "fixity",
+      [n_of](py::handle self, Simulation& s, bool w) {
+        return view(self, s.particles.fixity.data(), {n_of(s)}, w);
+      },
+      false, "(N,) uint8, bits 1: fix vx, 2: fix vy, 4: fix spin (read-only; use set_fixity)");
 
   c.def(
       "add_parallel_bonds",

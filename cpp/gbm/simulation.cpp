@@ -151,7 +151,8 @@ void Simulation::add_parallel_bonds(const std::vector<Tag>& a, const std::vector
     check("pb_coh", p.coh);
     check("tan(pb_fa)", p.tan_fa);
     check("pb_mcf", p.mcf);
-    if (p.mcf > 1.0) fail_input("pb_mcf[", k, "] = ", p.mcf, " is not allowed: it must lie in [0, 1]");
+    if (p.mcf > 1.0)
+      fail_input("pb_mcf[", k, "] = ", p.mcf, " is not allowed: it must lie in [0, 1]");
     if (!(rmul[k] > 0.0) || !std::isfinite(rmul[k]))
       fail_input("pb_rmul[", k, "] = ", rmul[k], " is not allowed: it must be finite and > 0");
     keys.push_back(pair_key(a[k], b[k]));
@@ -171,8 +172,8 @@ void Simulation::add_parallel_bonds(const std::vector<Tag>& a, const std::vector
     bonds_.i.push_back(swap ? ib : ia);
     bonds_.j.push_back(swap ? ia : ib);
     bonds_.params.push_back(params[k]);
-    bonds_.section.push_back(BondSection::of(rmul[k], particles.radius[ia], particles.radius[ib],
-                                             model.thickness));
+    bonds_.section.push_back(
+        BondSection::of(rmul[k], particles.radius[ia], particles.radius[ib], model.thickness));
     bonds_.fn.push_back(0.0);
     bonds_.fs.push_back(0.0);
     bonds_.m.push_back(0.0);
@@ -250,9 +251,10 @@ void Simulation::set_timestep(Real dt) {
     prepare();
     if (dt > dt_limit_)
       fail_input("timestep = ", dt, " s is not allowed: it is above the stability limit ",
-                 dt_limit_, " s of the current contacts; use a value <= the limit, or 0 for the "
-                 "automatic timestep (", model.safety, " x limit = ", model.safety * dt_limit_,
-                 " s)");
+                 dt_limit_,
+                 " s of the current contacts; use a value <= the limit, or 0 for the "
+                 "automatic timestep (",
+                 model.safety, " x limit = ", model.safety * dt_limit_, " s)");
   }
   model.timestep = dt;
   if (dt > 0.0) dt_ = dt;
@@ -381,7 +383,8 @@ void Simulation::rebuild() {
   W.fy.assign(nw, 0.0);
   W.m.assign(nw, 0.0);
   for (Index c = 0; c < nw; ++c) {
-    W.key[c] = (static_cast<std::uint64_t>(P.tag[W.p[c]]) << 16) | static_cast<std::uint64_t>(W.w[c]);
+    W.key[c] =
+        (static_cast<std::uint64_t>(P.tag[W.p[c]]) << 16) | static_cast<std::uint64_t>(W.w[c]);
     linear_wall_stiffness(model.linear, model.thickness, W.kn[c], W.ks[c]);
     W.mu[c] = walls[W.w[c]].fric;
     W.fs[c] = recall(~W.key[c]);
@@ -410,8 +413,8 @@ void Simulation::rebuild() {
     const Vec2 nrm = len > 0.0 ? Vec2(d / len) : Vec2(1.0, 0.0);
     const BondParams& p = B.params[b];
     const BondSection& sec = B.section[b];
-    bound_.add_pair(a, c, nrm, p.kn * sec.area, p.ks * sec.area, p.kn * sec.inertia,
-                    P.radius[a], P.radius[c]);
+    bound_.add_pair(a, c, nrm, p.kn * sec.area, p.ks * sec.area, p.kn * sec.inertia, P.radius[a],
+                    P.radius[c]);
   }
   dt_limit_ = bound_.limit();
 
@@ -427,8 +430,8 @@ void Simulation::rebuild() {
     if (ratio > kHardTimestepRatio) {
       const Real asked = model.timestep;
       model.timestep = 0.0;  // fall back to automatic so the simulation stays usable
-      throw SimulationError(concat("timestep = ", asked, " s is ", ratio,
-                                   " x the stability limit ", dt_limit_, " s (at step ", step_,
+      throw SimulationError(concat("timestep = ", asked, " s is ", ratio, " x the stability limit ",
+                                   dt_limit_, " s (at step ", step_,
                                    "): use a timestep <= the limit, or 0 for automatic (",
                                    model.safety, " x limit)"));
     }
@@ -555,19 +558,21 @@ void Simulation::compute_forces(Real dt) {
   for (Index c = 0; c < W.size(); ++c) {
     const Index k = W.p[c];
     Wall& wl = walls[W.w[c]];
-    const Real d = (px[2 * k] - wl.point.x()) * wl.normal.x() +
-                   (px[2 * k + 1] - wl.point.y()) * wl.normal.y();
+    const Real d =
+        (px[2 * k] - wl.point.x()) * wl.normal.x() + (px[2 * k + 1] - wl.point.y()) * wl.normal.y();
     const Real overlap = pr[k] - d;
     if (!(overlap > 0.0)) {
-      if (track && W.fs[c] != 0.0 && W.ks[c] > 0.0) wall_friction += 0.5 * W.fs[c] * W.fs[c] / W.ks[c];
+      if (track && W.fs[c] != 0.0 && W.ks[c] > 0.0)
+        wall_friction += 0.5 * W.fs[c] * W.fs[c] / W.ks[c];
       W.fn[c] = W.fs[c] = W.fx[c] = W.fy[c] = W.m[c] = 0.0;
       continue;
     }
     const Real nx = -wl.normal.x(), ny = -wl.normal.y();  // particle → wall
     const Real a = pr[k] - 0.5 * overlap;
-    const Real vt = (wl.velocity.x() - pv[2 * k]) * (-ny) + (wl.velocity.y() - pv[2 * k + 1]) * nx -
-                    pw[k] * a;
-    const LinearUpdate u = LinearEvaluator::update(overlap, vt * dt, W.fs[c], W.kn[c], W.ks[c], W.mu[c]);
+    const Real vt =
+        (wl.velocity.x() - pv[2 * k]) * (-ny) + (wl.velocity.y() - pv[2 * k + 1]) * nx - pw[k] * a;
+    const LinearUpdate u =
+        LinearEvaluator::update(overlap, vt * dt, W.fs[c], W.kn[c], W.ks[c], W.mu[c]);
     W.fn[c] = u.fn;
     W.fs[c] = u.fs;
     const Real wx = u.fn * nx - u.fs * ny, wy = u.fn * ny + u.fs * nx;  // on the wall
@@ -635,9 +640,9 @@ void Simulation::compute_bond_forces(Real dt, bool track, Real& strain, Real& br
       const Real dvx = pv[2 * j] - pv[2 * i], dvy = pv[2 * j + 1] - pv[2 * i + 1];
       const Real vn = dvx * nx + dvy * ny;
       const Real vt = -dvx * ny + dvy * nx - pw[j] * aj - pw[i] * ai;
-      const BondUpdate u = ParallelBondEvaluator::update(vn * dt, vt * dt, (pw[j] - pw[i]) * dt,
-                                                         B.fn[b], B.fs[b], B.m[b], B.params[b],
-                                                         B.section[b]);
+      const BondUpdate u =
+          ParallelBondEvaluator::update(vn * dt, vt * dt, (pw[j] - pw[i]) * dt, B.fn[b], B.fs[b],
+                                        B.m[b], B.params[b], B.section[b]);
       B.fn[b] = u.fn;
       B.fs[b] = u.fs;
       B.m[b] = u.m;
@@ -723,7 +728,9 @@ void Simulation::integrate(Real dt) {
   Index bad = -1;
 
 #pragma omp parallel for schedule(static) num_threads(threads_) if (nchunk > 1) \
-    reduction(max : max_d2) reduction(max : bad)
+    reduction(max                                                               \
+              : max_d2) reduction(max                                           \
+                                  : bad)
   for (Index ch = 0; ch < nchunk; ++ch) {
     Real ke = 0.0, damp = 0.0, grav = 0.0, fixw = 0.0;
     const Index k1 = std::min(n, (ch + 1) * kChunk);

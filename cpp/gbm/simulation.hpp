@@ -18,31 +18,32 @@ namespace gbm {
 /// Family 1: linear frictional contacts between discs, one row per Verlet candidate pair.
 /// Frame per contact: n̂ from particle i to particle j, t̂ = ẑ × n̂.
 struct ContactTable {
-  std::vector<Index> i, j;          ///< (C) particle rows, i < j
-  std::vector<std::uint64_t> key;   ///< (C) pair_key(tag_i, tag_j): history survives rebuilds
-  std::vector<Real> kn, ks, mu;     ///< (C) N/m, N/m, –
-  std::vector<Real> fn;             ///< (C) N, normal force at t, compression positive
-  std::vector<Real> fs;             ///< (C) N, shear force at t along t̂ (the history)
-  std::vector<Real> fx, fy;         ///< (C) N, force on particle j (particle i gets the opposite)
-  std::vector<Real> mi, mj;         ///< (C) N·m, moment on particles i and j
-  std::vector<Index> adj_start;     ///< (N + 1) CSR offsets into adj
-  std::vector<Index> adj;           ///< (2C) entries 2c + side (side 0: i, 1: j), ascending c
+  std::vector<Index> i, j;         ///< (C) particle rows, i < j
+  std::vector<std::uint64_t> key;  ///< (C) pair_key(tag_i, tag_j): history survives rebuilds
+  std::vector<Real> kn, ks, mu;    ///< (C) N/m, N/m, –
+  std::vector<Real> fn;            ///< (C) N, normal force at t, compression positive
+  std::vector<Real> fs;            ///< (C) N, shear force at t along t̂ (the history)
+  std::vector<Real> fx, fy;        ///< (C) N, force on particle j (particle i gets the opposite)
+  std::vector<Real> mi, mj;        ///< (C) N·m, moment on particles i and j
+  std::vector<Index> adj_start;    ///< (N + 1) CSR offsets into adj
+  std::vector<Index> adj;          ///< (2C) entries 2c + side (side 0: i, 1: j), ascending c
   Index size() const { return static_cast<Index>(i.size()); }
 };
 
 /// Disc–wall linear contacts, one row per candidate (particle, wall).
 struct WallContactTable {
-  std::vector<Index> p;             ///< (W) particle row
-  std::vector<int> w;               ///< (W) wall index
-  std::vector<std::uint64_t> key;   ///< (W) (tag << 16) | wall
-  std::vector<Real> kn, ks, mu;     ///< (W)
-  std::vector<Real> fn, fs;         ///< (W) N; frame n̂ from particle to wall, t̂ = ẑ × n̂
-  std::vector<Real> fx, fy, m;      ///< (W) force (N) and moment (N·m) on the particle
+  std::vector<Index> p;            ///< (W) particle row
+  std::vector<int> w;              ///< (W) wall index
+  std::vector<std::uint64_t> key;  ///< (W) (tag << 16) | wall
+  std::vector<Real> kn, ks, mu;    ///< (W)
+  std::vector<Real> fn, fs;        ///< (W) N; frame n̂ from particle to wall, t̂ = ẑ × n̂
+  std::vector<Real> fx, fy, m;     ///< (W) force (N) and moment (N·m) on the particle
   Index size() const { return static_cast<Index>(p.size()); }
 };
 
 /// Energy bookkeeping (J). kinetic and strain refer to the time of the last velocity update;
-/// the others are totals since the start. Balance: kinetic + strain + dissipated_* − work_* ≈ const.
+/// the others are totals since the start. Balance: kinetic + strain + dissipated_* − work_* ≈
+/// const.
 struct Energy {
   Real kinetic = 0.0;              ///< translational + rotational, time-centred velocities
   Real strain = 0.0;               ///< stored in contact springs (linear contacts and walls)
@@ -137,16 +138,16 @@ class Simulation {
   CellGrid grid_;
   StiffnessBound bound_;
   Vec2Array pos_at_build_;
-  std::vector<std::pair<std::uint64_t, Real>> history_;  // sorted (key, fs) at rebuild
+  std::vector<std::pair<std::uint64_t, Real>> history_;      // sorted (key, fs) at rebuild
   std::vector<Real> chunk_a_, chunk_b_, chunk_c_, chunk_d_;  // deterministic partial sums
   Energy energy_;
   Real strain_pending_ = 0.0;  // strain energy of the last force evaluation
   Real strain_bond_pending_ = 0.0;
   std::vector<Real> chunk_e_, chunk_f_;
-  Real dt_ = 0.0;              // timestep in use
-  Real dt_prev_ = 0.0;         // timestep of the previous drift (0 before the first step)
-  Real dt_limit_ = 0.0;        // stability limit at the last rebuild
-  Real max_disp_ = 0.0;        // max particle displacement since build (updated while stepping)
+  Real dt_ = 0.0;        // timestep in use
+  Real dt_prev_ = 0.0;   // timestep of the previous drift (0 before the first step)
+  Real dt_limit_ = 0.0;  // stability limit at the last rebuild
+  Real max_disp_ = 0.0;  // max particle displacement since build (updated while stepping)
   std::int64_t step_ = 0;
   Real time_ = 0.0;
   std::int64_t n_rebuilds_ = 0;

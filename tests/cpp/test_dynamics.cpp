@@ -18,7 +18,8 @@ Real slope(const std::vector<Real>& x, const std::vector<Real>& y) {
   Real mx = 0, my = 0;
   for (std::size_t k = 0; k < n; ++k) mx += x[k] / n, my += y[k] / n;
   Real sxy = 0, sxx = 0;
-  for (std::size_t k = 0; k < n; ++k) sxy += (x[k] - mx) * (y[k] - my), sxx += (x[k] - mx) * (x[k] - mx);
+  for (std::size_t k = 0; k < n; ++k)
+    sxy += (x[k] - mx) * (y[k] - my), sxx += (x[k] - mx) * (x[k] - mx);
   return sxy / sxx;
 }
 
@@ -30,8 +31,9 @@ struct DriftResult {
 // Undamped, frictionless packing in a box, compressed so that it vibrates about equilibrium.
 DriftResult energy_drift(Real dt_fraction, int steps, int sample) {
   Simulation sim;
-  // ω ≈ √(kn/m) ≈ 11 rad/s: 0.002 m/s moves a disc ~0.2 mm, far less than the ~0.05 m overlaps (and keeps geometric nonlinearity, which lets the band wander, below 1e-4), so
-  // contacts neither open nor close
+  // ω ≈ √(kn/m) ≈ 11 rad/s: 0.002 m/s moves a disc ~0.2 mm, far less than the ~0.05 m overlaps (and
+  // keeps geometric nonlinearity, which lets the band wander, below 1e-4), so contacts neither open
+  // nor close
   test::relaxed_box_packing(sim, test::linear(1e6, 0.0, 0.0), 0.002, 9);
   sim.set_timestep(dt_fraction * sim.stability_limit());
   sim.run(1);
@@ -136,6 +138,7 @@ TEST(Dynamics, MomentumIsConservedToRoundOff) {
   momentum(px1, py1, L1, s1);
   EXPECT_NEAR(px1, px0, 1e-12 * s0);
   EXPECT_NEAR(py1, py0, 1e-12 * s0);
+  EXPECT_NEAR(L1, L0, 1e-10 * std::abs(L0));  // observed 1.5e-12 after 5,000 steps
   EXPECT_GT(sim.energy().dissipated_friction, 0.0) << "the test should involve sliding";
 }
 

@@ -30,7 +30,7 @@ TEST(Linear, ElasticShearIsIncremental) {
 
 TEST(Linear, CoulombSlipAtMuFn) {
   const double kn = 5e8, ks = 2e8, mu = 0.5, overlap = 2e-6;
-  const double fn = kn * overlap;                    // 1000 N
+  const double fn = kn * overlap;                                          // 1000 N
   const auto u = LinearEvaluator::single(overlap, 1e-5, 0.0, kn, ks, mu);  // trial −2000 N
   EXPECT_TRUE(u.slip);
   EXPECT_DOUBLE_EQ(u.fs, -mu * fn);

@@ -75,6 +75,5 @@ TEST(ParallelBond, BendingTerm) {
   const auto s = BondSection::of(1.0, 1e-3, 1e-3, 1.0);
   const Real m_c = p.ten * s.inertia / (p.mcf * s.radius);  // β̄|M̄|R̄/Ī = σ̄c
   EXPECT_EQ(ParallelBondEvaluator::single(0, 0, 0, 0, 0, 0.999 * m_c, p, s).state, kBonded);
-  EXPECT_EQ(ParallelBondEvaluator::single(0, 0, 0, 0, 0, -1.001 * m_c, p, s).state,
-            kBrokeTension);
+  EXPECT_EQ(ParallelBondEvaluator::single(0, 0, 0, 0, 0, -1.001 * m_c, p, s).state, kBrokeTension);
 }

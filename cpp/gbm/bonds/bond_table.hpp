@@ -10,16 +10,16 @@
 namespace gbm {
 
 struct BondTable {
-  std::vector<Tag> ta, tb;           ///< (B) particle tags (stable)
-  std::vector<Index> i, j;           ///< (B) current particle rows (refreshed at rebuild)
-  std::vector<BondParams> params;    ///< (B) per-bond parameters (minerals differ)
-  std::vector<BondSection> section;  ///< (B) R̄, Ā, Ī
-  std::vector<Real> fn, fs, m;       ///< (B) N, N, N·m in the bond frame (n̂ from i to j)
-  std::vector<std::uint8_t> state;   ///< (B) BondState; failed bonds wait for compaction
-  std::vector<std::uint8_t> fresh;   ///< (B) 1 if it failed in the current step (to log)
-  std::vector<Real> released;        ///< (B) J, strain energy at failure (for the crack log)
-  std::vector<Real> fx, fy, mi, mj;  ///< (B) force on j (N), moments on i and j (N·m)
-  std::vector<Index> adj_start, adj; ///< CSR: (N + 1) offsets, (2B) entries 2b + side
+  std::vector<Tag> ta, tb;            ///< (B) particle tags (stable)
+  std::vector<Index> i, j;            ///< (B) current particle rows (refreshed at rebuild)
+  std::vector<BondParams> params;     ///< (B) per-bond parameters (minerals differ)
+  std::vector<BondSection> section;   ///< (B) R̄, Ā, Ī
+  std::vector<Real> fn, fs, m;        ///< (B) N, N, N·m in the bond frame (n̂ from i to j)
+  std::vector<std::uint8_t> state;    ///< (B) BondState; failed bonds wait for compaction
+  std::vector<std::uint8_t> fresh;    ///< (B) 1 if it failed in the current step (to log)
+  std::vector<Real> released;         ///< (B) J, strain energy at failure (for the crack log)
+  std::vector<Real> fx, fy, mi, mj;   ///< (B) force on j (N), moments on i and j (N·m)
+  std::vector<Index> adj_start, adj;  ///< CSR: (N + 1) offsets, (2B) entries 2b + side
   Index size() const { return static_cast<Index>(ta.size()); }
 
   /// Keep the rows where keep[b] != 0 (order preserved).

@@ -9,9 +9,9 @@ namespace gbm {
 
 /// Particles binned into square cells of edge ≥ 2·Rmax + skin, counting-sorted by cell.
 struct CellGrid {
-  Real x0 = 0.0, y0 = 0.0;  ///< m, lower-left corner of cell (0, 0)
-  Real h = 0.0;             ///< m, cell edge
-  int nx = 0, ny = 0;       ///< cells along x and y
+  Real x0 = 0.0, y0 = 0.0;        ///< m, lower-left corner of cell (0, 0)
+  Real h = 0.0;                   ///< m, cell edge
+  int nx = 0, ny = 0;             ///< cells along x and y
   std::vector<Index> cell_start;  ///< (nx·ny + 1) offsets into `items`
   std::vector<Index> items;       ///< (N) particle rows ordered by cell
   std::vector<Index> cell_of;     ///< (N) cell of each particle

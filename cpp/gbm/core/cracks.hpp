@@ -17,9 +17,9 @@ struct CrackEvent {
   Tag tag_a = 0, tag_b = 0;  ///< the two particles
   std::uint8_t family = kParallelBond;
   std::uint8_t mode = kTension;
-  Real angle = 0.0;          ///< rad in [0, π): direction of the crack line from the x axis
+  Real angle = 0.0;  ///< rad in [0, π): direction of the crack line from the x axis
   std::int32_t grain_a = -1, grain_b = -1, mineral_a = -1, mineral_b = -1;
-  Real energy = 0.0;         ///< J, strain energy released by the failure
+  Real energy = 0.0;  ///< J, strain energy released by the failure
 };
 
 }  // namespace gbm

@@ -19,19 +19,19 @@ struct LinearParams {
 
 /// Integration and detection settings.
 struct Model {
-  Real thickness = 1.0;              ///< m, out-of-plane thickness t of every disc
-  Vec2 gravity = Vec2::Zero();       ///< m/s², body acceleration
-  Real damping = 0.7;                ///< –, local (Cundall) damping coefficient α in [0, 1)
-  Real safety = 0.8;                 ///< –, automatic timestep = safety × stability limit
-  Real timestep = 0.0;               ///< s, user timestep; 0 selects the automatic timestep
-  Real skin = 0.0;                   ///< m, Verlet skin; 0 selects 0.2 × the smallest radius
-  bool track_energy = true;          ///< accumulate work and dissipation every step
+  Real thickness = 1.0;         ///< m, out-of-plane thickness t of every disc
+  Vec2 gravity = Vec2::Zero();  ///< m/s², body acceleration
+  Real damping = 0.7;           ///< –, local (Cundall) damping coefficient α in [0, 1)
+  Real safety = 0.8;            ///< –, automatic timestep = safety × stability limit
+  Real timestep = 0.0;          ///< s, user timestep; 0 selects the automatic timestep
+  Real skin = 0.0;              ///< m, Verlet skin; 0 selects 0.2 × the smallest radius
+  bool track_energy = true;     ///< accumulate work and dissipation every step
   LinearParams linear;
 };
 
 /// Normal and shear stiffness of a disc–disc linear contact (N/m).
-inline void linear_pair_stiffness(const LinearParams& p, Real thickness, Real r1, Real r2,
-                                  Real& kn, Real& ks) {
+inline void linear_pair_stiffness(const LinearParams& p, Real thickness, Real r1, Real r2, Real& kn,
+                                  Real& ks) {
   if (p.deformability) {
     const Real rmin = r1 < r2 ? r1 : r2;
     kn = 2.0 * rmin * thickness * p.emod / (r1 + r2);

@@ -41,8 +41,8 @@ Tag ParticleState::add_discs(const Vec2Array& positions, const RealArray& radii,
                              const RealArray& densities, Real thickness) {
   const Index m = static_cast<Index>(radii.size());
   if (positions.rows() != m || densities.size() != m)
-    fail_input("positions (", positions.rows(), " rows), radius (", radii.size(),
-               ") and density (", densities.size(), ") must have the same length");
+    fail_input("positions (", positions.rows(), " rows), radius (", radii.size(), ") and density (",
+               densities.size(), ") must have the same length");
   for (Index k = 0; k < m; ++k) {
     if (!std::isfinite(positions(k, 0)) || !std::isfinite(positions(k, 1)))
       fail_input("position[", k, "] = (", positions(k, 0), ", ", positions(k, 1),

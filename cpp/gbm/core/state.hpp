@@ -7,7 +7,8 @@
 
 namespace gbm {
 
-/// Bit flags of ParticleState::fixity. A fixed component keeps its velocity; forces do not act on it.
+/// Bit flags of ParticleState::fixity. A fixed component keeps its velocity; forces do not act on
+/// it.
 enum Fixity : std::uint8_t { kFixVx = 1, kFixVy = 2, kFixSpin = 4 };
 
 /// Particle arrays, one entry per disc, all of length N. Rows may be re-sorted; `tag` is the stable

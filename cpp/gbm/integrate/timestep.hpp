@@ -31,7 +31,7 @@ class StiffnessBound {
 
  private:
   const ParticleState* p_ = nullptr;
-  std::vector<Real> row_;      ///< (3N) Gershgorin row sums, s⁻²
+  std::vector<Real> row_;       ///< (3N) Gershgorin row sums, s⁻²
   std::vector<Real> inv_sqrt_;  ///< (3N) 1/√m (translation) or 1/√I (rotation), 0 when fixed
 };
 

@@ -10,10 +10,10 @@ namespace gbm {
 /// Result of one linear-contact update. Forces in the contact frame (n̂ from body 1 to body 2,
 /// t̂ = ẑ × n̂); fn > 0 is compression; the force on body 2 is fn·n̂ + fs·t̂.
 struct LinearUpdate {
-  Real fn = 0.0;            ///< N, normal force
-  Real fs = 0.0;            ///< N, shear force after the Coulomb limit (the new history)
-  bool slip = false;        ///< the Coulomb limit was reached
-  Real dissipated = 0.0;    ///< J, work done against friction during this increment
+  Real fn = 0.0;          ///< N, normal force
+  Real fs = 0.0;          ///< N, shear force after the Coulomb limit (the new history)
+  bool slip = false;      ///< the Coulomb limit was reached
+  Real dissipated = 0.0;  ///< J, work done against friction during this increment
 };
 
 /// Linear contact evaluator. Parameters per contact (kn, ks in N/m; mu dimensionless).
@@ -32,8 +32,8 @@ struct LinearEvaluator {
       // work put into the contact, −Δδs·(fs_old + fs)/2, minus the change of spring energy
       // (fs² − fs_old²)/(2ks): the energy lost to sliding (PFC's slip energy)
       if (ks > 0.0)
-        u.dissipated = -0.5 * shear_increment * (fs_old + u.fs) -
-                       0.5 * (u.fs * u.fs - fs_old * fs_old) / ks;
+        u.dissipated =
+            -0.5 * shear_increment * (fs_old + u.fs) - 0.5 * (u.fs * u.fs - fs_old * fs_old) / ks;
     } else {
       u.fs = trial;
     }

@@ -36,10 +36,10 @@ enum BondState : std::uint8_t { kBrokeTension = 1, kBrokeShear = 2, kBonded = 3 
 
 struct BondUpdate {
   Real fn = 0.0, fs = 0.0, m = 0.0;  ///< N, N, N·m after the update (0 once broken)
-  Real sigma = 0.0;                  ///< Pa, max tensile stress −F̄n/Ā + β̄|M̄|R̄/Ī (before a break)
-  Real tau = 0.0;                    ///< Pa, shear stress |F̄s|/Ā (before a break)
-  Real shear_strength = 0.0;         ///< Pa, c̄ − tan φ̄·min(σn, σ̄c)
-  Real energy = 0.0;                 ///< J, strain energy before any break
+  Real sigma = 0.0;  ///< Pa, max tensile stress −F̄n/Ā + β̄|M̄|R̄/Ī (before a break)
+  Real tau = 0.0;    ///< Pa, shear stress |F̄s|/Ā (before a break)
+  Real shear_strength = 0.0;  ///< Pa, c̄ − tan φ̄·min(σn, σ̄c)
+  Real energy = 0.0;          ///< J, strain energy before any break
   std::uint8_t state = kBonded;
 };
 
