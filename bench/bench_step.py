@@ -78,21 +78,19 @@ def main() -> None:
                             text=True).stdout.strip()
     print(f"# {time.strftime('%Y-%m-%d')} {platform.processor() or platform.machine()} "
           f"{os.cpu_count()} cpus, commit {commit}, openmp {gbmpp.has_openmp}")
-    for threads in (1, 2):
-        sim = granular_scene(args.nx, args.ny, threads)
-        sim._core.track_energy = args.energy
-        rate = measure(sim, args.steps, args.warmup)
-        contacts = np.count_nonzero(sim.contacts()["fn"] > 0) / sim.n_particles
-        print(f"granular N={sim.n_particles} threads={threads} steps={args.steps} "
-              f"contacts/particle={contacts:.2f} particle-steps/s={rate / 1e6:.2f} M")
-    for threads in (1, 2):
-        sim = bonded_scene(args.nx, args.ny, threads)
-        sim._core.track_energy = args.energy
-        rate = measure(sim, args.steps, args.warmup)
-        bonds = sim.bonds()["state"].size / sim.n_particles
-        print(f"bonded N={sim.n_particles} threads={threads} steps={args.steps} "
-              f"bonds/particle={bonds:.2f} particle-steps/s={rate / 1e6:.2f} M")
-
+    scenes = (
+        ("granular", granular_scene, "contacts",
+         lambda s: np.count_nonzero(s.contacts()["fn"] > 0)),
+        ("bonded", bonded_scene, "bonds", lambda s: s.bonds()["state"].size),
+    )
+    for name, make, what, count in scenes:
+        for threads in (1, 2):
+            sim = make(args.nx, args.ny, threads)
+            sim._core.track_energy = args.energy
+            rate = measure(sim, args.steps, args.warmup)
+            print(f"{name} N={sim.n_particles} threads={threads} steps={args.steps} "
+                  f"{what}/particle={count(sim) / sim.n_particles:.2f} "
+                  f"particle-steps/s={rate / 1e6:.2f} M")
 
 if __name__ == "__main__":
     main()

@@ -166,11 +166,10 @@ void Simulation::add_parallel_bonds(const std::vector<Tag>& a, const std::vector
                " would get two parallel bonds: one bond per pair is allowed");
   for (std::size_t k = 0; k < nb; ++k) {
     const Index ia = particles.index_of(a[k]), ib = particles.index_of(b[k]);
-    const bool swap = ia > ib;
-    bonds_.ta.push_back(swap ? b[k] : a[k]);
-    bonds_.tb.push_back(swap ? a[k] : b[k]);
-    bonds_.i.push_back(swap ? ib : ia);
-    bonds_.j.push_back(swap ? ia : ib);
+    bonds_.ta.push_back(a[k]);
+    bonds_.tb.push_back(b[k]);
+    bonds_.i.push_back(ia);
+    bonds_.j.push_back(ib);
     bonds_.params.push_back(params[k]);
     bonds_.section.push_back(
         BondSection::of(rmul[k], particles.radius[ia], particles.radius[ib], model.thickness));
@@ -187,15 +186,12 @@ void Simulation::pairs_within_gap(Real gap, std::vector<Tag>& a, std::vector<Tag
   std::vector<Index> first, second;
   CellGrid grid;
   build_pairs(particles.pos, particles.radius, gap, grid, first, second);
-  a.clear();
-  b.clear();
-  for (std::size_t k = 0; k < first.size(); ++k) {
-    const Real d = (particles.pos.row(second[k]) - particles.pos.row(first[k])).norm();
-    if (d - particles.radius[first[k]] - particles.radius[second[k]] <= gap) {
-      const Tag ta = particles.tag[first[k]], tb = particles.tag[second[k]];
-      a.push_back(std::min(ta, tb));
-      b.push_back(std::max(ta, tb));
-    }
+  a.resize(first.size());
+  b.resize(first.size());
+  for (std::size_t k = 0; k < first.size(); ++k) {  // build_pairs: d < R_a + R_b + gap
+    const Tag ta = particles.tag[first[k]], tb = particles.tag[second[k]];
+    a[k] = std::min(ta, tb);
+    b[k] = std::max(ta, tb);
   }
 }
 
@@ -497,7 +493,7 @@ void Simulation::compute_forces(Real dt) {
   }
 
   Real bond_strain = 0.0, bond_broken = 0.0;
-  compute_bond_forces(dt, track, bond_strain, bond_broken);
+  const Index bonds_failed = compute_bond_forces(dt, track, bond_strain, bond_broken);
 
   // gather: each particle sums its contacts, then its bonds, in ascending order (deterministic)
   const Real gx = model.gravity.x(), gy = model.gravity.y();
@@ -597,7 +593,7 @@ void Simulation::compute_forces(Real dt) {
     strain_bond_pending_ = bond_strain;
   }
   energy_.dissipated_bond += bond_broken;  // always: a failure is rare and never repeated
-  log_fresh_breaks();
+  if (bonds_failed > 0) log_fresh_breaks();
 
   // a non-finite force stops the run before it can reach the positions
   for (Index k = 0; k < n; ++k) {
@@ -611,21 +607,19 @@ void Simulation::compute_forces(Real dt) {
   forces_valid_ = true;
 }
 
-void Simulation::compute_bond_forces(Real dt, bool track, Real& strain, Real& broken) {
+Index Simulation::compute_bond_forces(Real dt, bool track, Real& strain, Real& broken) {
   BondTable& B = bonds_;
   const Index nb = B.size();
   const Index nchunk = n_chunks(nb);
   chunk_e_.assign(static_cast<std::size_t>(nchunk), 0.0);
   chunk_f_.assign(static_cast<std::size_t>(nchunk), 0.0);
-  if (B.fx.size() != static_cast<std::size_t>(nb)) {
-    for (auto* v : {&B.fx, &B.fy, &B.mi, &B.mj, &B.released}) v->assign(nb, 0.0);
-    B.fresh.assign(nb, 0);
-  }
+  Index failed = 0;
   const Real* px = particles.pos.data();
   const Real* pv = particles.vel.data();
   const Real* pw = particles.spin.data();
   const Real* pr = particles.radius.data();
-#pragma omp parallel for schedule(static) num_threads(threads_) if (nchunk > 1)
+#pragma omp parallel for schedule(static) num_threads(threads_) if (nchunk > 1) \
+    reduction(+ : failed)
   for (Index ch = 0; ch < nchunk; ++ch) {
     Real e = 0.0, lost = 0.0;
     const Index b1 = std::min(nb, (ch + 1) * kChunk);
@@ -655,8 +649,9 @@ void Simulation::compute_bond_forces(Real dt, bool track, Real& strain, Real& br
         B.fresh[b] = 1;
         B.released[b] = u.energy;
         lost += u.energy;
+        ++failed;
       } else if (track) {
-        e += u.energy;
+        e += ParallelBondEvaluator::energy(u.fn, u.fs, u.m, B.params[b], B.section[b]);
       }
     }
     chunk_e_[ch] = e;
@@ -664,6 +659,7 @@ void Simulation::compute_bond_forces(Real dt, bool track, Real& strain, Real& br
   }
   strain = sum_in_order(chunk_e_, nchunk);
   broken = sum_in_order(chunk_f_, nchunk);
+  return failed;
 }
 
 void Simulation::log_fresh_breaks() {
@@ -729,8 +725,7 @@ void Simulation::integrate(Real dt) {
 
 #pragma omp parallel for schedule(static) num_threads(threads_) if (nchunk > 1) \
     reduction(max                                                               \
-              : max_d2) reduction(max                                           \
-                                  : bad)
+              : max_d2, bad)
   for (Index ch = 0; ch < nchunk; ++ch) {
     Real ke = 0.0, damp = 0.0, grav = 0.0, fixw = 0.0;
     const Index k1 = std::min(n, (ch + 1) * kChunk);

@@ -98,7 +98,7 @@ class Simulation {
   /// pb_rmul per bond. Bonds start unloaded at the current geometry.
   void add_parallel_bonds(const std::vector<Tag>& a, const std::vector<Tag>& b,
                           const std::vector<BondParams>& params, const std::vector<Real>& rmul);
-  /// Tag pairs (a < b) whose gap d − R_a − R_b is at most `gap` (m): candidates for bonding.
+  /// Tag pairs (a < b) whose gap d − R_a − R_b is below `gap` (m): candidates for bonding.
   void pairs_within_gap(Real gap, std::vector<Tag>& a, std::vector<Tag>& b);
 
   /// Make the lists and forces current without stepping (for inspection).
@@ -126,7 +126,8 @@ class Simulation {
   Real max_displacement_since_build() const;
   Real nominal_limit() const;
 
-  void compute_bond_forces(Real dt, bool track, Real& strain, Real& broken);
+  /// Bond loop; returns how many bonds failed in it.
+  Index compute_bond_forces(Real dt, bool track, Real& strain, Real& broken);
   void log_fresh_breaks();
   void refresh_bonds(Index n);
 

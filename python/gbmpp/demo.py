@@ -3,7 +3,7 @@
 A loose granular packing of ~1,700 polydisperse discs (radii 0.4–0.66 mm, linear contacts with
 friction 0.5) in a box is compressed between two platens: side walls fixed, the top platen driven
 down at constant speed. It prints the axial and lateral stress against the axial strain (the
-packing jams, then stiffens), and the energy balance of the run.
+loose packing densifies and the lateral stress builds up), and the energy balance of the run.
 """
 
 from __future__ import annotations

@@ -133,17 +133,13 @@ class Simulation:
         r_a = radii[self._core.rows_of(a.tolist())]
         r_b = radii[self._core.rows_of(b.tolist())]
         kn, ks = bond.stiffness(r_a, r_b)
-        n = len(a)
-        full = lambda v: [float(v)] * n  # noqa: E731
-        self._core.add_parallel_bonds(
-            a.tolist(), b.tolist(), list(map(float, kn)), list(map(float, ks)),
-            full(bond.pb_ten), full(bond.pb_coh), full(np.tan(np.radians(bond.pb_fa))),
-            full(bond.pb_rmul), full(bond.pb_mcf),
-        )
-        return n
+        per_bond = [np.full(len(a), float(v)) for v in (
+            bond.pb_ten, bond.pb_coh, np.tan(np.radians(bond.pb_fa)), bond.pb_rmul, bond.pb_mcf)]
+        self._core.add_parallel_bonds(a, b, kn, ks, *per_bond)
+        return len(a)
 
     def bond_contacts(self, bond: ParallelBond, gap: float = 0.0) -> int:
-        """Bond every pair with gap <= ``gap`` [m] (PFC ``bond gap``); returns the count."""
+        """Bond every pair with gap below ``gap`` [m] (PFC ``bond gap``); returns the count."""
         a, b = self._core.pairs_within_gap(float(gap))
         return self.add_parallel_bonds(a, b, bond) if len(a) else 0
 

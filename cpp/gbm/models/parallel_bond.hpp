@@ -39,7 +39,7 @@ struct BondUpdate {
   Real sigma = 0.0;  ///< Pa, max tensile stress −F̄n/Ā + β̄|M̄|R̄/Ī (before a break)
   Real tau = 0.0;    ///< Pa, shear stress |F̄s|/Ā (before a break)
   Real shear_strength = 0.0;  ///< Pa, c̄ − tan φ̄·min(σn, σ̄c)
-  Real energy = 0.0;          ///< J, strain energy before any break
+  Real energy = 0.0;  ///< J, strain energy before the update's break (update(): only on a break)
   std::uint8_t state = kBonded;
 };
 
@@ -56,19 +56,25 @@ struct ParallelBondEvaluator {
     u.sigma = sigma_n + p.mcf * std::abs(u.m) * s.radius / s.inertia;
     u.tau = std::abs(u.fs) / s.area;
     u.shear_strength = p.coh - p.tan_fa * (sigma_n < p.ten ? sigma_n : p.ten);
-    u.energy = energy(u.fn, u.fs, u.m, p, s);
     if (u.sigma >= p.ten) {
       u.state = kBrokeTension;
     } else if (u.tau >= u.shear_strength) {
       u.state = kBrokeShear;
     }
-    if (u.state != kBonded) u.fn = u.fs = u.m = 0.0;
+    if (u.state != kBonded) {
+      // the hot loop needs the energy only when a bond fails (the released energy)
+      u.energy = energy(u.fn, u.fs, u.m, p, s);
+      u.fn = u.fs = u.m = 0.0;
+    }
     return u;
   }
 
+  /// Entry point for tests and analysis: update() with the strain energy always filled in.
   static BondUpdate single(Real dn, Real ds, Real dtheta, Real fn, Real fs, Real m,
                            const BondParams& p, const BondSection& s) {
-    return update(dn, ds, dtheta, fn, fs, m, p, s);
+    BondUpdate u = update(dn, ds, dtheta, fn, fs, m, p, s);
+    if (u.state == kBonded) u.energy = energy(u.fn, u.fs, u.m, p, s);
+    return u;
   }
 
   /// ½F̄n²/(k̄nĀ) + ½F̄s²/(k̄sĀ) + ½M̄²/(k̄nĪ), J.
