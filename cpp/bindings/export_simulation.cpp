@@ -263,6 +263,7 @@ void export_simulation(py::module_& m) {
     d["dissipated_damping"] = e.dissipated_damping;
     d["dissipated_friction"] = e.dissipated_friction;
     d["strain_bond"] = e.strain_bond;
+    d["strain_joint"] = e.strain_joint;
     d["dissipated_bond"] = e.dissipated_bond;
     return d;
   });
@@ -390,6 +391,63 @@ void export_simulation(py::module_& m) {
       },
       py::arg("tags_a"), py::arg("tags_b"), py::arg("pb_kn"), py::arg("pb_ks"), py::arg("pb_ten"),
       py::arg("pb_coh"), py::arg("tan_pb_fa"), py::arg("pb_rmul"), py::arg("pb_mcf"));
+  c.def(
+      "add_smooth_joints",
+      [](Simulation& s, std::vector<gbm::Tag> a, std::vector<gbm::Tag> b, std::vector<double> kn,
+         std::vector<double> ks, std::vector<double> fric, std::vector<double> tan_da,
+         std::vector<double> ten, std::vector<double> coh, std::vector<double> tan_fa,
+         std::vector<double> rmul, DArray normals, std::vector<std::uint8_t> bonded) {
+        const std::size_t n = a.size();
+        for (const auto* v : {&kn, &ks, &fric, &tan_da, &ten, &coh, &tan_fa, &rmul})
+          if (v->size() != n)
+            gbm::fail_input("every joint parameter array must have one value per joint (", n, ")");
+        if (normals.ndim() != 2 || normals.shape(1) != 2 ||
+            static_cast<std::size_t>(normals.shape(0)) != n)
+          gbm::fail_input("normals must have shape (", n, ", 2)");
+        std::vector<gbm::JointParams> p(n);
+        std::vector<gbm::Vec2> nrm(n);
+        const auto nv = normals.unchecked<2>();
+        for (std::size_t k = 0; k < n; ++k) {
+          p[k].kn = kn[k];
+          p[k].ks = ks[k];
+          p[k].fric = fric[k];
+          p[k].tan_da = tan_da[k];
+          p[k].ten = ten[k];
+          p[k].coh = coh[k];
+          p[k].tan_fa = tan_fa[k];
+          nrm[k] = gbm::Vec2(nv(k, 0), nv(k, 1));
+        }
+        s.add_smooth_joints(a, b, p, rmul, nrm, bonded);
+      },
+      py::arg("tags_a"), py::arg("tags_b"), py::arg("sj_kn"), py::arg("sj_ks"), py::arg("sj_fric"),
+      py::arg("tan_sj_da"), py::arg("sj_ten"), py::arg("sj_coh"), py::arg("tan_sj_fa"),
+      py::arg("sj_rmul"), py::arg("normals"), py::arg("bonded"));
+  c.def("joints", [](const Simulation& s) {
+    const gbm::JointTable& J = s.joints();
+    const std::size_t n = static_cast<std::size_t>(J.size());
+    std::vector<double> un(n), dil(n), fn(n), fs(n);
+    std::vector<std::uint8_t> state(n);
+    for (std::size_t q = 0; q < n; ++q) {
+      un[q] = J.vars[q].un;
+      dil[q] = J.vars[q].dil;
+      fn[q] = J.vars[q].fn;
+      fs[q] = J.vars[q].fs;
+      state[q] = J.vars[q].state;
+    }
+    py::dict d;
+    d["tag_a"] = copy_of(J.ta);
+    d["tag_b"] = copy_of(J.tb);
+    d["nx"] = copy_of(J.nx);
+    d["ny"] = copy_of(J.ny);
+    d["area"] = copy_of(J.area);
+    d["un"] = copy_of(un);
+    d["dilation"] = copy_of(dil);
+    d["fn"] = copy_of(fn);
+    d["fs"] = copy_of(fs);
+    d["state"] = copy_of(state);
+    d["slip"] = copy_of(J.slip);
+    return d;
+  });
   c.def("pairs_within_gap", [](Simulation& s, double gap) {
     std::vector<gbm::Tag> a, b;
     s.pairs_within_gap(gap, a, b);

@@ -4,6 +4,8 @@ add_library(gbm_core STATIC
   contacts/neighbor_list.cpp
   integrate/timestep.cpp
   simulation.cpp
+  simulation_bonds.cpp
+  simulation_joints.cpp
 )
 target_include_directories(gbm_core PUBLIC ${PROJECT_SOURCE_DIR}/cpp)
 target_link_libraries(gbm_core PUBLIC Eigen3::Eigen)

@@ -6,6 +6,7 @@
 
 #include "gbm/core/errors.hpp"
 #include "gbm/models/linear.hpp"
+#include "gbm/simulation_detail.hpp"
 
 #ifdef GBM_HAVE_OPENMP
 #include <omp.h>
@@ -13,24 +14,18 @@
 
 namespace gbm {
 
+using detail::kChunk;
+using detail::n_chunks;
+using detail::sum_in_order;
+
 namespace {
-// Work is split into fixed chunks whatever the thread count; each chunk's partial sums are added
-// in chunk order, so reductions are bit-identical for 1 or N threads.
-constexpr Index kChunk = 1024;
 // a fixed timestep above this multiple of the (conservative) limit stops the run
 constexpr Real kHardTimestepRatio = 1.5;
-inline Index n_chunks(Index n) { return (n + kChunk - 1) / kChunk; }
 
 inline Real damped(Real f, Real v, Real alpha) {
   // local damping: F·(1 − α·sign(F·v)), sign(0) = 0
   const Real fv = f * v;
   return fv > 0.0 ? f * (1.0 - alpha) : (fv < 0.0 ? f * (1.0 + alpha) : f);
-}
-
-Real sum_in_order(const std::vector<Real>& v, std::size_t n) {
-  Real s = 0.0;
-  for (std::size_t k = 0; k < n; ++k) s += v[k];
-  return s;
 }
 }  // namespace
 
@@ -127,105 +122,6 @@ Real Simulation::skin() const {
   return particles.size() > 0 ? 0.2 * particles.radius.minCoeff() : 0.0;
 }
 
-void Simulation::add_parallel_bonds(const std::vector<Tag>& a, const std::vector<Tag>& b,
-                                    const std::vector<BondParams>& params,
-                                    const std::vector<Real>& rmul) {
-  const std::size_t nb = a.size();
-  if (b.size() != nb || params.size() != nb || rmul.size() != nb)
-    fail_input("bond arrays must have the same length: tags_a ", a.size(), ", tags_b ", b.size(),
-               ", parameters ", params.size(), ", pb_rmul ", rmul.size());
-  std::vector<std::uint64_t> keys;
-  keys.reserve(nb + bonds_.ta.size());
-  for (std::size_t k = 0; k < nb; ++k) {
-    particles.index_of(a[k]);  // throws for a missing tag
-    particles.index_of(b[k]);
-    if (a[k] == b[k]) fail_input("bond ", k, " joins particle tag ", a[k], " to itself");
-    const BondParams& p = params[k];
-    const auto check = [k](const char* name, Real v) {
-      if (!(v >= 0.0) || !std::isfinite(v))
-        fail_input(name, "[", k, "] = ", v, " is not allowed: it must be finite and >= 0");
-    };
-    check("pb_kn", p.kn);
-    check("pb_ks", p.ks);
-    check("pb_ten", p.ten);
-    check("pb_coh", p.coh);
-    check("tan(pb_fa)", p.tan_fa);
-    check("pb_mcf", p.mcf);
-    if (p.mcf > 1.0)
-      fail_input("pb_mcf[", k, "] = ", p.mcf, " is not allowed: it must lie in [0, 1]");
-    if (!(rmul[k] > 0.0) || !std::isfinite(rmul[k]))
-      fail_input("pb_rmul[", k, "] = ", rmul[k], " is not allowed: it must be finite and > 0");
-    keys.push_back(pair_key(a[k], b[k]));
-  }
-  for (Index k = 0; k < bonds_.size(); ++k)
-    if (bonds_.state[k] == kBonded) keys.push_back(pair_key(bonds_.ta[k], bonds_.tb[k]));
-  std::sort(keys.begin(), keys.end());
-  const auto dup = std::adjacent_find(keys.begin(), keys.end());
-  if (dup != keys.end())
-    fail_input("particle tags ", (*dup >> 32), " and ", (*dup & 0xffffffffu),
-               " would get two parallel bonds: one bond per pair is allowed");
-  for (std::size_t k = 0; k < nb; ++k) {
-    const Index ia = particles.index_of(a[k]), ib = particles.index_of(b[k]);
-    bonds_.ta.push_back(a[k]);
-    bonds_.tb.push_back(b[k]);
-    bonds_.i.push_back(ia);
-    bonds_.j.push_back(ib);
-    bonds_.params.push_back(params[k]);
-    bonds_.section.push_back(
-        BondSection::of(rmul[k], particles.radius[ia], particles.radius[ib], model.thickness));
-    bonds_.fn.push_back(0.0);
-    bonds_.fs.push_back(0.0);
-    bonds_.m.push_back(0.0);
-    bonds_.state.push_back(kBonded);
-  }
-  invalidate_lists();
-}
-
-void Simulation::pairs_within_gap(Real gap, std::vector<Tag>& a, std::vector<Tag>& b) {
-  require_non_negative("gap", gap);
-  std::vector<Index> first, second;
-  CellGrid grid;
-  build_pairs(particles.pos, particles.radius, gap, grid, first, second);
-  a.resize(first.size());
-  b.resize(first.size());
-  for (std::size_t k = 0; k < first.size(); ++k) {  // build_pairs: d < R_a + R_b + gap
-    const Tag ta = particles.tag[first[k]], tb = particles.tag[second[k]];
-    a[k] = std::min(ta, tb);
-    b[k] = std::max(ta, tb);
-  }
-}
-
-void Simulation::refresh_bonds(Index n) {
-  // drop failed bonds and bonds whose particle was removed; refresh rows from tags
-  BondTable& B = bonds_;
-  keep_.assign(static_cast<std::size_t>(B.size()), 0);
-  for (Index b = 0; b < B.size(); ++b) {
-    const Tag ta = B.ta[b], tb = B.tb[b];
-    const bool alive = ta < static_cast<Tag>(particles.rtag.size()) &&
-                       tb < static_cast<Tag>(particles.rtag.size()) && particles.rtag[ta] >= 0 &&
-                       particles.rtag[tb] >= 0;
-    keep_[b] = (B.state[b] == kBonded && alive) ? 1 : 0;
-    if (alive) {
-      B.i[b] = particles.rtag[ta];
-      B.j[b] = particles.rtag[tb];
-    }
-  }
-  B.compact(keep_);
-  B.adj_start.assign(static_cast<std::size_t>(n) + 1, 0);
-  for (Index b = 0; b < B.size(); ++b) {
-    ++B.adj_start[B.i[b] + 1];
-    ++B.adj_start[B.j[b] + 1];
-  }
-  for (Index k = 0; k < n; ++k) B.adj_start[k + 1] += B.adj_start[k];
-  B.adj.resize(2 * static_cast<std::size_t>(B.size()));
-  std::vector<Index>& cursor = grid_.cursor;
-  cursor.assign(B.adj_start.begin(), B.adj_start.end() - 1);
-  for (Index b = 0; b < B.size(); ++b) {
-    B.adj[cursor[B.i[b]]++] = 2 * b;
-    B.adj[cursor[B.j[b]]++] = 2 * b + 1;
-  }
-}
-
 // ---------------------------------------------------------------- timestep
 
 Real Simulation::stability_limit() {
@@ -316,7 +212,9 @@ void Simulation::rebuild() {
   };
 
   ContactTable& C = contacts_;
+  refresh_joints(n);
   build_pairs(P.pos, P.radius, s, grid_, C.i, C.j);
+  exclude_joint_pairs();  // a smooth-joint pair never also gets a linear contact
   const Index nc = static_cast<Index>(C.i.size());
   C.key.resize(nc);
   C.kn.resize(nc);
@@ -335,22 +233,7 @@ void Simulation::rebuild() {
                           C.ks[c]);
     C.fs[c] = recall(C.key[c]);
   }
-  // CSR adjacency in ascending contact order (fixed summation order for the gather)
-  C.adj_start.assign(static_cast<std::size_t>(n) + 1, 0);
-  for (Index c = 0; c < nc; ++c) {
-    ++C.adj_start[C.i[c] + 1];
-    ++C.adj_start[C.j[c] + 1];
-  }
-  for (Index k = 0; k < n; ++k) C.adj_start[k + 1] += C.adj_start[k];
-  C.adj.resize(2 * static_cast<std::size_t>(nc));
-  {
-    std::vector<Index>& cursor = grid_.cursor;  // scratch reuse
-    cursor.assign(C.adj_start.begin(), C.adj_start.end() - 1);
-    for (Index c = 0; c < nc; ++c) {
-      C.adj[cursor[C.i[c]]++] = 2 * c;
-      C.adj[cursor[C.j[c]]++] = 2 * c + 1;
-    }
-  }
+  detail::build_adjacency(n, C.i, C.j, C.adj_start, C.adj, grid_.cursor);
 
   refresh_bonds(n);
 
@@ -411,6 +294,21 @@ void Simulation::rebuild() {
     const BondSection& sec = B.section[b];
     bound_.add_pair(a, c, nrm, p.kn * sec.area, p.ks * sec.area, p.kn * sec.inertia, P.radius[a],
                     P.radius[c]);
+  }
+  const JointTable& J = joints_;
+  for (Index q = 0; q < J.size(); ++q) {
+    // the joint springs act along n̂_j and ŝ at the contact point, with lever arms r × e
+    const Index a = J.i[q], c = J.j[q];
+    const Vec2 d = (P.pos.row(c) - P.pos.row(a)).transpose();
+    const Real len = d.norm();
+    const Vec2 u = len > 0.0 ? Vec2(d / len) : Vec2(1.0, 0.0);
+    const Vec2 ri = u * (P.radius[a] + 0.5 * (len - P.radius[a] - P.radius[c]));
+    const Vec2 rj = ri - d;
+    const Vec2 nj(J.nx[q], J.ny[q]), sj(-J.ny[q], J.nx[q]);
+    const auto cross = [](const Vec2& r, const Vec2& e) { return r.x() * e.y() - r.y() * e.x(); };
+    const Real area = J.area[q];
+    bound_.add_spring(a, c, nj, J.params[q].kn * area, cross(ri, nj), cross(rj, nj));
+    bound_.add_spring(a, c, sj, J.params[q].ks * area, cross(ri, sj), cross(rj, sj));
   }
   dt_limit_ = bound_.limit();
 
@@ -494,8 +392,13 @@ void Simulation::compute_forces(Real dt) {
 
   Real bond_strain = 0.0, bond_broken = 0.0;
   const Index bonds_failed = compute_bond_forces(dt, track, bond_strain, bond_broken);
+  Real joint_strain = 0.0, joint_slip = 0.0, joint_broken = 0.0;
+  const Index joints_failed =
+      joints_.size() > 0 ? compute_joint_forces(dt, track, joint_strain, joint_slip, joint_broken)
+                         : 0;
 
-  // gather: each particle sums its contacts, then its bonds, in ascending order (deterministic)
+  // gather: each particle sums its contacts, then its bonds, then its joints, each in ascending
+  // order (deterministic)
   const Real gx = model.gravity.x(), gy = model.gravity.y();
   Real* pf = P.force.data();
   Real* pm = P.moment.data();
@@ -511,6 +414,12 @@ void Simulation::compute_forces(Real dt) {
   const Real* bfy = bonds_.fy.data();
   const Real* bmi = bonds_.mi.data();
   const Real* bmj = bonds_.mj.data();
+  const Index* jadj = joints_.adj.data();
+  const Index* jstart = joints_.adj_start.data();
+  const Real* jfx = joints_.fx.data();
+  const Real* jfy = joints_.fy.data();
+  const Real* jmi = joints_.mi.data();
+  const Real* jmj = joints_.mj.data();
 #pragma omp parallel for schedule(static) num_threads(threads_) if (n > 4096)
   for (Index k = 0; k < n; ++k) {
     Real sx = P.mass[k] * gx, sy = P.mass[k] * gy, sm = 0.0;
@@ -536,6 +445,18 @@ void Simulation::compute_forces(Real dt) {
         sx -= bfx[b];
         sy -= bfy[b];
         sm += bmi[b];
+      }
+    }
+    for (Index e = jstart[k]; e < jstart[k + 1]; ++e) {
+      const Index q = jadj[e] >> 1;
+      if (jadj[e] & 1) {
+        sx += jfx[q];
+        sy += jfy[q];
+        sm += jmj[q];
+      } else {
+        sx -= jfx[q];
+        sy -= jfy[q];
+        sm += jmi[q];
       }
     }
     pf[2 * k] = sx;
@@ -589,11 +510,14 @@ void Simulation::compute_forces(Real dt) {
 
   if (track) {
     strain_pending_ = sum_in_order(chunk_a_, nchunk) + wall_strain;
-    energy_.dissipated_friction += sum_in_order(chunk_b_, nchunk) + wall_friction;
+    energy_.dissipated_friction += sum_in_order(chunk_b_, nchunk) + wall_friction + joint_slip;
     strain_bond_pending_ = bond_strain;
+    strain_joint_pending_ = joint_strain;
   }
-  energy_.dissipated_bond += bond_broken;  // always: a failure is rare and never repeated
+  // always: a failure is rare and never repeated
+  energy_.dissipated_bond += bond_broken + joint_broken;
   if (bonds_failed > 0) log_fresh_breaks();
+  if (joints_failed > 0) log_fresh_joint_breaks();
 
   // a non-finite force stops the run before it can reach the positions
   for (Index k = 0; k < n; ++k) {
@@ -605,95 +529,6 @@ void Simulation::compute_forces(Real dt) {
     }
   }
   forces_valid_ = true;
-}
-
-Index Simulation::compute_bond_forces(Real dt, bool track, Real& strain, Real& broken) {
-  BondTable& B = bonds_;
-  const Index nb = B.size();
-  const Index nchunk = n_chunks(nb);
-  chunk_e_.assign(static_cast<std::size_t>(nchunk), 0.0);
-  chunk_f_.assign(static_cast<std::size_t>(nchunk), 0.0);
-  Index failed = 0;
-  const Real* px = particles.pos.data();
-  const Real* pv = particles.vel.data();
-  const Real* pw = particles.spin.data();
-  const Real* pr = particles.radius.data();
-#pragma omp parallel for schedule(static) num_threads(threads_) if (nchunk > 1) \
-    reduction(+ : failed)
-  for (Index ch = 0; ch < nchunk; ++ch) {
-    Real e = 0.0, lost = 0.0;
-    const Index b1 = std::min(nb, (ch + 1) * kChunk);
-    for (Index b = ch * kChunk; b < b1; ++b) {
-      if (B.state[b] != kBonded) continue;  // failed, waiting for compaction: no force
-      const Index i = B.i[b], j = B.j[b];
-      const Real dx = px[2 * j] - px[2 * i], dy = px[2 * j + 1] - px[2 * i + 1];
-      const Real d = std::sqrt(dx * dx + dy * dy);
-      const Real nx = d > 0.0 ? dx / d : 1.0, ny = d > 0.0 ? dy / d : 0.0;
-      const Real gap = d - pr[i] - pr[j];
-      const Real ai = pr[i] + 0.5 * gap, aj = pr[j] + 0.5 * gap;
-      const Real dvx = pv[2 * j] - pv[2 * i], dvy = pv[2 * j + 1] - pv[2 * i + 1];
-      const Real vn = dvx * nx + dvy * ny;
-      const Real vt = -dvx * ny + dvy * nx - pw[j] * aj - pw[i] * ai;
-      const BondUpdate u =
-          ParallelBondEvaluator::update(vn * dt, vt * dt, (pw[j] - pw[i]) * dt, B.fn[b], B.fs[b],
-                                        B.m[b], B.params[b], B.section[b]);
-      B.fn[b] = u.fn;
-      B.fs[b] = u.fs;
-      B.m[b] = u.m;
-      B.fx[b] = u.fn * nx - u.fs * ny;
-      B.fy[b] = u.fn * ny + u.fs * nx;
-      B.mi[b] = -ai * u.fs - u.m;
-      B.mj[b] = -aj * u.fs + u.m;
-      if (u.state != kBonded) {
-        B.state[b] = u.state;
-        B.fresh[b] = 1;
-        B.released[b] = u.energy;
-        lost += u.energy;
-        ++failed;
-      } else if (track) {
-        e += ParallelBondEvaluator::energy(u.fn, u.fs, u.m, B.params[b], B.section[b]);
-      }
-    }
-    chunk_e_[ch] = e;
-    chunk_f_[ch] = lost;
-  }
-  strain = sum_in_order(chunk_e_, nchunk);
-  broken = sum_in_order(chunk_f_, nchunk);
-  return failed;
-}
-
-void Simulation::log_fresh_breaks() {
-  BondTable& B = bonds_;
-  const ParticleState& P = particles;
-  for (Index b = 0; b < B.size(); ++b) {
-    if (!B.fresh[b]) continue;
-    B.fresh[b] = 0;
-    const Index i = B.i[b], j = B.j[b];
-    const Vec2 d = (P.pos.row(j) - P.pos.row(i)).transpose();
-    const Real len = d.norm();
-    const Vec2 n = len > 0.0 ? Vec2(d / len) : Vec2(1.0, 0.0);
-    const Real ai = P.radius[i] + 0.5 * (len - P.radius[i] - P.radius[j]);
-    CrackEvent ev;
-    ev.step = step_;
-    ev.time = time_;
-    ev.x = P.pos(i, 0) + ai * n.x();
-    ev.y = P.pos(i, 1) + ai * n.y();
-    ev.tag_a = B.ta[b];
-    ev.tag_b = B.tb[b];
-    ev.family = kParallelBond;
-    ev.mode = B.state[b] == kBrokeTension ? kTension : kShear;
-    // the crack runs across the bond: along t̂ = ẑ × n̂
-    Real ang = std::atan2(n.x(), -n.y());
-    if (ang < 0.0) ang += 3.14159265358979323846;
-    if (ang >= 3.14159265358979323846) ang -= 3.14159265358979323846;
-    ev.angle = ang;
-    ev.grain_a = P.grain[i];
-    ev.grain_b = P.grain[j];
-    ev.mineral_a = P.mineral[i];
-    ev.mineral_b = P.mineral[j];
-    ev.energy = B.released[b];
-    cracks_.push_back(ev);
-  }
 }
 
 // ---------------------------------------------------------------- integration
@@ -793,6 +628,7 @@ void Simulation::integrate(Real dt) {
     energy_.kinetic = sum_in_order(chunk_a_, nchunk);
     energy_.strain = strain_pending_;
     energy_.strain_bond = strain_bond_pending_;
+    energy_.strain_joint = strain_joint_pending_;
     energy_.dissipated_damping += sum_in_order(chunk_b_, nchunk);
     energy_.work_body += sum_in_order(chunk_c_, nchunk);
     energy_.work_boundary += sum_in_order(chunk_d_, nchunk);

@@ -11,6 +11,7 @@
 #include "gbm/core/model.hpp"
 #include "gbm/core/state.hpp"
 #include "gbm/integrate/timestep.hpp"
+#include "gbm/joints/joint_table.hpp"
 #include "gbm/walls/wall.hpp"
 
 namespace gbm {
@@ -48,11 +49,13 @@ struct Energy {
   Real kinetic = 0.0;              ///< translational + rotational, time-centred velocities
   Real strain = 0.0;               ///< stored in contact springs (linear contacts and walls)
   Real strain_bond = 0.0;          ///< stored in intact parallel bonds
+  Real strain_joint = 0.0;         ///< stored in smooth joints
   Real work_boundary = 0.0;        ///< done on the particles by walls and prescribed velocities
   Real work_body = 0.0;            ///< done by gravity
   Real dissipated_damping = 0.0;   ///< removed by local damping
-  Real dissipated_friction = 0.0;  ///< removed by Coulomb slip (and springs reset on separation)
-  Real dissipated_bond = 0.0;      ///< strain energy of bonds at the moment they failed
+  Real dissipated_friction = 0.0;  ///< Coulomb slip of contacts and joints (and springs reset on
+                                   ///< separation), net of the energy joints store by dilation
+  Real dissipated_bond = 0.0;      ///< strain energy lost when parallel or joint bonds failed
 };
 
 class Simulation {
@@ -101,12 +104,21 @@ class Simulation {
   /// Tag pairs (a < b) whose gap d − R_a − R_b is below `gap` (m): candidates for bonding.
   void pairs_within_gap(Real gap, std::vector<Tag>& a, std::vector<Tag>& b);
 
+  /// Install smooth joints between tag pairs (validated first: nothing half-installed). normal:
+  /// the joint normal n̂_j per joint (normalised here, and flipped if needed so that it points
+  /// from the first particle's side to the second's); bonded: 1 for a bonded joint (sj_state 3),
+  /// 0 for an unbonded one. Joints start unloaded; their pairs never get a linear contact.
+  void add_smooth_joints(const std::vector<Tag>& a, const std::vector<Tag>& b,
+                         const std::vector<JointParams>& params, const std::vector<Real>& rmul,
+                         const std::vector<Vec2>& normal, const std::vector<std::uint8_t>& bonded);
+
   /// Make the lists and forces current without stepping (for inspection).
   void refresh();
 
   const ContactTable& contacts() const { return contacts_; }
   const WallContactTable& wall_contacts() const { return wall_contacts_; }
   const BondTable& bonds() const { return bonds_; }
+  const JointTable& joints() const { return joints_; }
   const std::vector<CrackEvent>& cracks() const { return cracks_; }
   const Energy& energy() const { return energy_; }
   std::int64_t step() const { return step_; }
@@ -131,8 +143,16 @@ class Simulation {
   void log_fresh_breaks();
   void refresh_bonds(Index n);
 
+  /// Joint loop; returns how many joint bonds failed in it. Adds strain, slip and failure energy.
+  Index compute_joint_forces(Real dt, bool track, Real& strain, Real& slip, Real& broken);
+  void log_fresh_joint_breaks();
+  void refresh_joints(Index n);
+  /// Drop the candidate pairs of the contact list that are smooth-joint pairs.
+  void exclude_joint_pairs();
+
   ContactTable contacts_;
   BondTable bonds_;
+  JointTable joints_;
   std::vector<CrackEvent> cracks_;
   std::vector<std::uint8_t> keep_;  // scratch for compaction
   WallContactTable wall_contacts_;
@@ -144,7 +164,8 @@ class Simulation {
   Energy energy_;
   Real strain_pending_ = 0.0;  // strain energy of the last force evaluation
   Real strain_bond_pending_ = 0.0;
-  std::vector<Real> chunk_e_, chunk_f_;
+  Real strain_joint_pending_ = 0.0;
+  std::vector<Real> chunk_e_, chunk_f_, chunk_g_, chunk_h_, chunk_i_;
   Real dt_ = 0.0;        // timestep in use
   Real dt_prev_ = 0.0;   // timestep of the previous drift (0 before the first step)
   Real dt_limit_ = 0.0;  // stability limit at the last rebuild

@@ -6,8 +6,16 @@ Forces in contact tables are compression-positive.
 
 from gbmpp._core import SimulationError, has_openmp
 from gbmpp.bonds import ParallelBond
+from gbmpp.joints import SmoothJoint
 from gbmpp.simulation import Simulation
 
 __version__ = "0.1.0"
 
-__all__ = ["ParallelBond", "Simulation", "SimulationError", "has_openmp", "__version__"]
+__all__ = [
+    "ParallelBond",
+    "Simulation",
+    "SimulationError",
+    "SmoothJoint",
+    "__version__",
+    "has_openmp",
+]

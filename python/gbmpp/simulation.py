@@ -13,6 +13,7 @@ import numpy as np
 
 from gbmpp import _core
 from gbmpp.bonds import ParallelBond
+from gbmpp.joints import SmoothJoint
 
 FAMILIES = ("parallel_bond", "smooth_joint")
 MODES = {1: "tension", 2: "shear"}
@@ -137,6 +138,36 @@ class Simulation:
             bond.pb_ten, bond.pb_coh, np.tan(np.radians(bond.pb_fa)), bond.pb_rmul, bond.pb_mcf)]
         self._core.add_parallel_bonds(a, b, kn, ks, *per_bond)
         return len(a)
+
+    def add_smooth_joints(
+        self, tags_a: ArrayLike, tags_b: ArrayLike, joint: SmoothJoint, normals: ArrayLike
+    ) -> int:
+        """Install smooth joints between the tag pairs, with joint normals ``normals`` (J, 2) (or
+        one (2,) normal for all): unit length not required, sign free (each is flipped to point
+        from the first particle's side to the second's). Joints start unloaded; a joint pair
+        never also gets a linear contact. Returns the count."""
+        a = np.atleast_1d(np.asarray(tags_a, dtype=np.int64))
+        b = np.atleast_1d(np.asarray(tags_b, dtype=np.int64))
+        if a.shape != b.shape or a.ndim != 1:
+            raise ValueError(f"tags_a {a.shape} and tags_b {b.shape} must be 1-D and equally long")
+        nrm = np.asarray(normals, dtype=float)
+        if nrm.shape == (2,):
+            nrm = np.tile(nrm, (len(a), 1))
+        if nrm.shape != (len(a), 2):
+            raise ValueError(f"normals must have shape ({len(a)}, 2) or (2,), got {nrm.shape}")
+        n = len(a)
+        per_joint = [np.full(n, float(v)) for v in (
+            joint.sj_kn, joint.sj_ks, joint.sj_fric, np.tan(np.radians(joint.sj_da)),
+            joint.sj_ten, joint.sj_coh, np.tan(np.radians(joint.sj_fa)), joint.sj_rmul)]
+        bonded = np.full(n, 1 if joint.bonded else 0, dtype=np.uint8)
+        self._core.add_smooth_joints(a, b, *per_joint, np.ascontiguousarray(nrm), bonded)
+        return n
+
+    def joints(self) -> dict[str, np.ndarray]:
+        """Copy of the joint table: tags, joint normal (nx, ny), area, closure un and dilation [m],
+        forces fn (compression +) and fs along ẑ × n̂ [N], sj_state (3 bonded, 0 unbonded, 1 or 2
+        broke in tension or shear), slip flag."""
+        return dict(self._core.joints())
 
     def bond_contacts(self, bond: ParallelBond, gap: float = 0.0) -> int:
         """Bond every pair with gap below ``gap`` [m] (PFC ``bond gap``); returns the count."""

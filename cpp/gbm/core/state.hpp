@@ -51,6 +51,11 @@ struct ParticleState {
   /// Current row of a tag, or throws InputError naming the tag.
   Index index_of(Tag t) const;
 
+  /// True while the particle with this tag exists.
+  bool contains(Tag t) const {
+    return t >= 0 && t < static_cast<Tag>(rtag.size()) && rtag[static_cast<std::size_t>(t)] >= 0;
+  }
+
  private:
   void resize(Index n);
   std::vector<Vec2Array> retired_vec2_;

@@ -21,8 +21,8 @@ void StiffnessBound::reset(const ParticleState& p) {
 namespace {
 // Add k·|b̃_r|·‖b̃‖₁ to the rows of the DOFs in `dof` (b̃ = scaled displacement vector).
 template <int D>
-inline void add_spring(std::vector<Real>& row, const std::vector<Real>& inv_sqrt,
-                       const std::size_t (&dof)[D], const Real (&b)[D], Real k) {
+inline void accumulate_spring(std::vector<Real>& row, const std::vector<Real>& inv_sqrt,
+                              const std::size_t (&dof)[D], const Real (&b)[D], Real k) {
   if (!(k > 0.0)) return;
   Real bt[D];
   Real norm1 = 0.0;
@@ -40,17 +40,23 @@ void StiffnessBound::add_pair(Index i, Index j, const Vec2& n, Real kn, Real ks,
   const Real bn[6] = {n.x(), n.y(), 0.0, n.x(), n.y(), 0.0};
   const Real bs[6] = {n.y(), n.x(), ai, n.y(), n.x(), aj};  // |t̂| components are |n_y|, |n_x|
   const Real br[6] = {0.0, 0.0, 1.0, 0.0, 0.0, 1.0};
-  add_spring<6>(row_, inv_sqrt_, dof, bn, kn);
-  add_spring<6>(row_, inv_sqrt_, dof, bs, ks);
-  add_spring<6>(row_, inv_sqrt_, dof, br, kr);
+  accumulate_spring<6>(row_, inv_sqrt_, dof, bn, kn);
+  accumulate_spring<6>(row_, inv_sqrt_, dof, bs, ks);
+  accumulate_spring<6>(row_, inv_sqrt_, dof, br, kr);
+}
+
+void StiffnessBound::add_spring(Index i, Index j, const Vec2& e, Real k, Real arm_i, Real arm_j) {
+  const std::size_t dof[6] = {3u * i, 3u * i + 1, 3u * i + 2, 3u * j, 3u * j + 1, 3u * j + 2};
+  const Real b[6] = {e.x(), e.y(), arm_i, e.x(), e.y(), arm_j};
+  accumulate_spring<6>(row_, inv_sqrt_, dof, b, k);
 }
 
 void StiffnessBound::add_wall(Index i, const Vec2& n, Real kn, Real ks, Real a) {
   const std::size_t dof[3] = {3u * i, 3u * i + 1, 3u * i + 2};
   const Real bn[3] = {n.x(), n.y(), 0.0};
   const Real bs[3] = {n.y(), n.x(), a};
-  add_spring<3>(row_, inv_sqrt_, dof, bn, kn);
-  add_spring<3>(row_, inv_sqrt_, dof, bs, ks);
+  accumulate_spring<3>(row_, inv_sqrt_, dof, bn, kn);
+  accumulate_spring<3>(row_, inv_sqrt_, dof, bs, ks);
 }
 
 Real StiffnessBound::limit() const {

@@ -23,6 +23,10 @@ class StiffnessBound {
   /// unit normal n from i to j, with shear moment arms ai, aj (m).
   void add_pair(Index i, Index j, const Vec2& n, Real kn, Real ks, Real kr, Real ai, Real aj);
 
+  /// One spring of stiffness k (N/m) along unit direction e between i and j, acting at a point
+  /// with lever arms arm_i = (r_i × e)·ẑ and arm_j (m), r = contact point − centre.
+  void add_spring(Index i, Index j, const Vec2& e, Real k, Real arm_i, Real arm_j);
+
   /// A disc–wall spring set (the wall is rigid and kinematic), normal n, shear arm a.
   void add_wall(Index i, const Vec2& n, Real kn, Real ks, Real a);
 

@@ -56,9 +56,10 @@ struct ParallelBondEvaluator {
     u.sigma = sigma_n + p.mcf * std::abs(u.m) * s.radius / s.inertia;
     u.tau = std::abs(u.fs) / s.area;
     u.shear_strength = p.coh - p.tan_fa * (sigma_n < p.ten ? sigma_n : p.ten);
-    if (u.sigma >= p.ten) {
+    // strict: a bond with zero strength holds until it is loaded at all
+    if (u.sigma > p.ten) {
       u.state = kBrokeTension;
-    } else if (u.tau >= u.shear_strength) {
+    } else if (u.tau > u.shear_strength) {
       u.state = kBrokeShear;
     }
     if (u.state != kBonded) {
