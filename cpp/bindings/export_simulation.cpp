@@ -186,8 +186,30 @@ void export_simulation(py::module_& m) {
     d["fric"] = wl.fric;
     d["contact_stiffness"] = wl.contact_stiffness;
     d["n_contacts"] = wl.n_active;
+    d["servo"] = wl.servo;
     return d;
   });
+  c.def(
+      "set_wall_servo",
+      [](Simulation& s, int w, bool on, double force, double vmax, double gain) {
+        gbm::Wall& wl = s.walls[wall_index(s, w)];
+        if (on) {
+          gbm::require_finite("servo force", force);
+          gbm::require_positive("servo vmax", vmax);
+          if (!(gain > 0.0 && gain < 1.0))
+            gbm::fail_input("servo gain = ", gain, " is not allowed: it must lie in (0, 1)");
+        }
+        wl.servo = on;
+        wl.servo_force = force;
+        wl.servo_vmax = vmax;
+        wl.servo_gain = gain;
+        if (!on) wl.velocity.setZero();
+      },
+      py::arg("wall"), py::arg("on"), py::arg("force") = 0.0, py::arg("vmax") = 1.0,
+      py::arg("gain") = 0.5);
+  c.def("clear_walls", &Simulation::clear_walls);
+  c.def("force_ratio", &Simulation::force_ratio,
+        "mean |unbalanced force| of free particles / mean |contact, bond, joint force|");
   c.def("wall_forces", [](const Simulation& s) {
     py::array_t<double> a({static_cast<py::ssize_t>(s.walls.size()), py::ssize_t{2}});
     auto r = a.mutable_unchecked<2>();

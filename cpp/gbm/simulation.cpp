@@ -59,6 +59,37 @@ int Simulation::add_wall(const Vec2& point, const Vec2& normal, const Vec2& velo
   return static_cast<int>(walls.size()) - 1;
 }
 
+void Simulation::clear_walls() {
+  walls.clear();
+  invalidate_lists();
+}
+
+Real Simulation::force_ratio() const {
+  const ParticleState& P = particles;
+  Real unbalanced = 0.0;
+  Index n_free = 0;
+  for (Index k = 0; k < P.size(); ++k) {
+    if ((P.fixity[k] & (kFixVx | kFixVy)) == (kFixVx | kFixVy)) continue;
+    unbalanced += std::hypot(P.force(k, 0), P.force(k, 1));
+    ++n_free;
+  }
+  Real load = 0.0;
+  Index n_load = 0;
+  const auto add = [&load, &n_load](Real fx, Real fy) {
+    const Real f = std::hypot(fx, fy);
+    if (f > 0.0) {
+      load += f;
+      ++n_load;
+    }
+  };
+  for (Index c = 0; c < contacts_.size(); ++c) add(contacts_.fx[c], contacts_.fy[c]);
+  for (Index b = 0; b < bonds_.size(); ++b) add(bonds_.fx[b], bonds_.fy[b]);
+  for (Index q = 0; q < joints_.size(); ++q) add(joints_.fx[q], joints_.fy[q]);
+  for (Index c = 0; c < wall_contacts_.size(); ++c) add(wall_contacts_.fx[c], wall_contacts_.fy[c]);
+  if (n_free == 0 || n_load == 0) return 0.0;
+  return (unbalanced / n_free) / (load / n_load);
+}
+
 void Simulation::set_linear(const LinearParams& p) {
   if (p.deformability) {
     require_positive("emod", p.emod);
@@ -324,6 +355,8 @@ void Simulation::rebuild() {
     if (ratio > kHardTimestepRatio) {
       const Real asked = model.timestep;
       model.timestep = 0.0;  // fall back to automatic so the simulation stays usable
+      dt_ = std::isfinite(dt_limit_) ? model.safety * dt_limit_ : model.safety * nominal_limit();
+      dt_prev_ = 0.0;
       throw SimulationError(concat("timestep = ", asked, " s is ", ratio, " x the stability limit ",
                                    dt_limit_, " s (at step ", step_,
                                    "): use a timestep <= the limit, or 0 for automatic (",
@@ -641,13 +674,29 @@ void Simulation::integrate(Real dt) {
   }
 }
 
+void Simulation::update_servos(Real dt) {
+  for (Wall& wl : walls) {
+    if (!wl.servo) continue;
+    const Real push = -wl.force.dot(wl.normal);
+    const Real error = wl.servo_force - push;  // > 0: push harder, move towards the particles
+    Real vn = wl.contact_stiffness > 0.0 ? wl.servo_gain * error / (wl.contact_stiffness * dt)
+                                         : std::copysign(wl.servo_vmax, error);
+    vn = std::clamp(vn, -wl.servo_vmax, wl.servo_vmax);
+    const Vec2 tangential = wl.velocity - wl.velocity.dot(wl.normal) * wl.normal;
+    wl.velocity = tangential + vn * wl.normal;
+  }
+}
+
 // ---------------------------------------------------------------- run
 
 void Simulation::run(std::int64_t n_steps) {
   if (n_steps < 0) fail_input("n_steps = ", n_steps, " is not allowed: it must be >= 0");
   if (particles.size() == 0) fail_input("the simulation has no particles: add discs first");
   prepare();
+  const bool servos =
+      std::any_of(walls.begin(), walls.end(), [](const Wall& w) { return w.servo; });
   for (std::int64_t s = 0; s < n_steps; ++s) {
+    if (servos) update_servos(dt_);  // from the wall forces of time t, before the walls move
     integrate(dt_);
     ++step_;
     time_ += dt_;

@@ -90,6 +90,8 @@ class Simulation {
   /// Validating mutators (InputError names the field).
   Tag add_discs(const Vec2Array& positions, const RealArray& radii, const RealArray& densities);
   int add_wall(const Vec2& point, const Vec2& normal, const Vec2& velocity, Real fric);
+  /// Remove every wall (e.g. the genesis vessel).
+  void clear_walls();
   void set_linear(const LinearParams& p);
   void set_damping(Real alpha);
   void set_gravity(const Vec2& g);
@@ -101,7 +103,8 @@ class Simulation {
   /// pb_rmul per bond. Bonds start unloaded at the current geometry.
   void add_parallel_bonds(const std::vector<Tag>& a, const std::vector<Tag>& b,
                           const std::vector<BondParams>& params, const std::vector<Real>& rmul);
-  /// Tag pairs (a < b) whose gap d − R_a − R_b is below `gap` (m): candidates for bonding.
+  /// Tag pairs (a < b) whose gap d − R_a − R_b is below `gap` (m) and that have no intact bond
+  /// and no joint yet: candidates for bonding.
   void pairs_within_gap(Real gap, std::vector<Tag>& a, std::vector<Tag>& b);
 
   /// Install smooth joints between tag pairs (validated first: nothing half-installed). normal:
@@ -114,6 +117,10 @@ class Simulation {
 
   /// Make the lists and forces current without stepping (for inspection).
   void refresh();
+
+  /// Equilibrium measure (PFC "ratio-average"): mean |unbalanced force| over free particles
+  /// divided by the mean |force| of the active contacts, bonds and joints; 0 with no load.
+  Real force_ratio() const;
 
   const ContactTable& contacts() const { return contacts_; }
   const WallContactTable& wall_contacts() const { return wall_contacts_; }
@@ -134,6 +141,7 @@ class Simulation {
   void rebuild();
   void compute_forces(Real dt);
   void integrate(Real dt);
+  void update_servos(Real dt);
   void check_linear_params() const;
   Real max_displacement_since_build() const;
   Real nominal_limit() const;

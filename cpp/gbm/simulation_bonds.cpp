@@ -77,12 +77,18 @@ void Simulation::pairs_within_gap(Real gap, std::vector<Tag>& a, std::vector<Tag
   std::vector<Index> first, second;
   CellGrid grid;
   build_pairs(particles.pos, particles.radius, gap, grid, first, second);
-  a.resize(first.size());
-  b.resize(first.size());
+  // pairs already linked (an intact bond or a joint) are not candidates
+  std::vector<std::uint64_t> linked = joints_.sorted_keys;
+  for (Index q = 0; q < bonds_.size(); ++q)
+    if (bonds_.state[q] == kBonded) linked.push_back(pair_key(bonds_.ta[q], bonds_.tb[q]));
+  std::sort(linked.begin(), linked.end());
+  a.clear();
+  b.clear();
   for (std::size_t k = 0; k < first.size(); ++k) {  // build_pairs: d < R_a + R_b + gap
     const Tag ta = particles.tag[first[k]], tb = particles.tag[second[k]];
-    a[k] = std::min(ta, tb);
-    b[k] = std::max(ta, tb);
+    if (std::binary_search(linked.begin(), linked.end(), pair_key(ta, tb))) continue;
+    a.push_back(std::min(ta, tb));
+    b.push_back(std::max(ta, tb));
   }
 }
 

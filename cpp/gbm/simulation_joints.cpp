@@ -67,6 +67,13 @@ void Simulation::add_smooth_joints(const std::vector<Tag>& a, const std::vector<
     if (!(len > 1e-12) || !std::isfinite(len))
       fail_input("joint normal[", k, "] = (", normal[k].x(), ", ", normal[k].y(),
                  ") is not allowed: it must be a finite, non-zero vector");
+    const Vec2 centre_line =
+        (particles.pos.row(particles.index_of(b[k])) - particles.pos.row(particles.index_of(a[k])))
+            .transpose();
+    if (std::abs(normal[k].dot(centre_line)) < 1e-6 * len * centre_line.norm())
+      fail_input("joint normal[", k, "] = (", normal[k].x(), ", ", normal[k].y(),
+                 ") is not allowed: it is perpendicular to the centre line of tags ", a[k], " and ",
+                 b[k], ", so which side each particle is on is undefined");
     if (bonded[k] > 1)
       fail_input("bonded[", k, "] = ", int(bonded[k]), " is not allowed: it must be 0 or 1");
     keys.push_back(pair_key(a[k], b[k]));

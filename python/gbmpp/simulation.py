@@ -194,6 +194,29 @@ class Simulation:
                 out[f"{fam}_{mode}"] = int(np.count_nonzero((c["family"] == f) & (c["mode"] == m)))
         return out
 
+    def set_radii(self, radius: ArrayLike) -> None:
+        """Set every disc's radius [m] (N,); masses and inertias follow."""
+        self._core.set_radii(_as_column(radius, self.n_particles, "radius"))
+
+    def servo_wall(self, wall: int, force: float, vmax: float, gain: float = 0.5) -> None:
+        """Servo-control a wall (PFC ``wall servo``): each step its normal velocity becomes
+        v = gain·(force − push)/(Σk_n·Δt), capped at ``vmax`` [m/s], where push [N] is how hard
+        the particles push it back along its normal. ``force`` = σ_target × length × thickness."""
+        self._core.set_wall_servo(int(wall), True, float(force), float(vmax), float(gain))
+
+    def stop_servo(self, wall: int) -> None:
+        """End servo control of a wall and stop it."""
+        self._core.set_wall_servo(int(wall), False)
+
+    def clear_walls(self) -> None:
+        """Remove every wall (e.g. the genesis vessel)."""
+        self._core.clear_walls()
+
+    def force_ratio(self) -> float:
+        """Equilibrium measure: mean |unbalanced force| of the free particles over the mean
+        |force| of the active contacts, bonds and joints (PFC's ratio-average)."""
+        return self._core.force_ratio()
+
     def set_wall_velocity(self, wall: int, velocity: ArrayLike) -> None:
         self._core.set_wall_velocity(int(wall), _as_vec2(velocity, "velocity"))
 
@@ -304,6 +327,16 @@ class Simulation:
     def masses(self) -> np.ndarray:
         """(N,) kg, read-only view."""
         return self._core.masses
+
+    @property
+    def grains(self) -> np.ndarray:
+        """(N,) int32 grain id per disc, −1 for none, writeable view."""
+        return self._core.grains
+
+    @property
+    def minerals(self) -> np.ndarray:
+        """(N,) int32 mineral id per disc, −1 for none, writeable view."""
+        return self._core.minerals
 
     @property
     def tags(self) -> np.ndarray:

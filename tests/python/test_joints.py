@@ -194,22 +194,36 @@ def test_free_jointed_pair_conserves_momentum_and_energy():
     sim = gbmpp.Simulation(damping=0.0)
     sim.add_discs([[0.0, 0.0], [2 * R, 0.0]], R, 2600.0)
     sim.set_linear(kn=1e9, ks=4e8)
-    sim.add_smooth_joints([0], [1], gbmpp.SmoothJoint(sj_kn=KN, sj_ks=KS), NJ)
+    joint = gbmpp.SmoothJoint(sj_kn=KN, sj_ks=KS, sj_ten=1e12, sj_coh=1e12)  # stays bonded
+    sim.add_smooth_joints([0], [1], joint, NJ)
     v = sim.velocities
     v[0] = (0.01, -0.02)
     v[1] = (-0.01, 0.03)
     sim.spins[1] = 5.0
+    # a tenth of the limit: the Verlet band, O((ωΔt)²), is then ~1e-4 of the energy
+    sim.timestep = 0.1 * sim.stability_limit()
     m = np.array(sim.masses)
-    p0 = (m[:, None] * np.array(sim.velocities)).sum(axis=0)
+    inertia = np.array(sim._core.inertias)
+
+    def momenta():
+        x, u = np.array(sim.positions), np.array(sim.velocities)
+        p = (m[:, None] * u).sum(axis=0)
+        # leapfrog conserves Σ m x(t)×v(t − Δt/2) + Iω exactly when the torques balance
+        ang = float(np.sum(m * (x[:, 0] * u[:, 1] - x[:, 1] * u[:, 0])) + inertia @ sim.spins)
+        return p, ang
+
     sim.run(1)
+    p0, l0 = momenta()
     e0 = sim.energy()
     sim.run(20000)
     e = sim.energy()
-    p1 = (m[:, None] * np.array(sim.velocities)).sum(axis=0)
+    p1, l1 = momenta()
+    assert sim.joints()["state"][0] == 3 and e["strain_joint"] > 0
     np.testing.assert_allclose(p1, p0, atol=1e-12 * np.abs(p0).max())
+    assert l1 == pytest.approx(l0, rel=1e-10)
     total0 = e0["kinetic"] + e0["strain_joint"]
     total = e["kinetic"] + e["strain_joint"]
-    assert total == pytest.approx(total0, rel=1e-3)  # Verlet band of an undamped oscillator
+    assert total == pytest.approx(total0, rel=1e-3)
 
 
 def test_bad_joint_input_is_refused_and_nothing_half_installed():
@@ -268,7 +282,7 @@ def two_grain_block(nx=12, ny=12):
     return sim, right
 
 
-def test_energy_balance_through_joint_failure_and_slip():
+def test_energy_balance_through_joint_failure():
     sim, right = two_grain_block()
     sim.velocities[right] = (0.01, 0.005)  # pull the right side out: the joints open and break
     sim.run(1)
@@ -282,7 +296,9 @@ def test_energy_balance_through_joint_failure_and_slip():
     stored = d["kinetic"] + d["strain"] + d["strain_bond"] + d["strain_joint"]
     lost = d["dissipated_damping"] + d["dissipated_friction"] + d["dissipated_bond"]
     assert d["dissipated_bond"] > 0
-    assert abs(d["work_boundary"] - stored - lost) < 0.01 * d["work_boundary"]
+    # the balance closes to 1e-5 of the work; bound it by 5 % of the energy the joints released
+    # (0.5 % of the work), so an error in the joint energies cannot hide in the damping
+    assert abs(d["work_boundary"] - stored - lost) < 0.05 * d["dissipated_bond"]
 
 
 def test_slip_and_dilation_energy_closes():

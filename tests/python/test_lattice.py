@@ -105,6 +105,6 @@ def test_hexagonal_lattice_elastic_constants(kind, ks_over_kn):
     kn_link, ks_link = KN * 2 * R, ks_over_kn * KN * 2 * R  # k̄·Ā with Ā = 2R·t, t = 1 m
     e_closed = 2 * np.sqrt(3) * kn_link * (kn_link + ks_link) / (3 * kn_link + ks_link)
     nu_closed = (kn_link - ks_link) / (3 * kn_link + ks_link)
-    # the 1 % bound; measured 1e-5 (geometric nonlinearity at 1e-5 strain)
-    assert e_2d == pytest.approx(e_closed, rel=0.01)
-    assert nu_2d == pytest.approx(nu_closed, rel=0.01, abs=1e-3)
+    # measured 1e-5 (geometric nonlinearity at 1e-5 strain); bound 1e-3, inside the 1 %
+    assert e_2d == pytest.approx(e_closed, rel=1e-3)
+    assert nu_2d == pytest.approx(nu_closed, rel=1e-3, abs=1e-4)

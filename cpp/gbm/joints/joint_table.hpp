@@ -41,6 +41,8 @@ struct JointTable {
       ny[w] = ny[q];
       vars[w] = vars[q];
       slip[w] = slip[q];
+      fresh[w] = fresh[q];
+      released[w] = released[q];
       ++w;
     }
     for (auto* v : {&ta, &tb}) v->resize(w);
@@ -50,8 +52,9 @@ struct JointTable {
     for (auto* v : {&area, &nx, &ny}) v->resize(w);
     vars.resize(w);
     slip.resize(w);
-    fresh.assign(w, 0);
-    for (auto* v : {&fx, &fy, &mi, &mj, &released}) v->assign(w, 0.0);
+    fresh.resize(w);
+    released.resize(w);
+    for (auto* v : {&fx, &fy, &mi, &mj}) v->assign(w, 0.0);
   }
 };
 

@@ -14,6 +14,15 @@ struct Wall {
   Real contact_stiffness = 0.0;  ///< N/m, Σ kn of the wall's active contacts at t (for servos)
   int n_active = 0;              ///< number of active disc–wall contacts at t
   Vec2 moved = Vec2::Zero();     ///< m, displacement since the last neighbour-list build
+
+  /// Servo (PFC `wall servo`): when on, the velocity along the normal is set every step to
+  /// v_n = G (F_target − F_push), G = gain/(K_c Δt), |v_n| ≤ servo_vmax, where F_push = −force·n̂
+  /// is how hard the particles push the wall back and K_c = contact_stiffness. The tangential
+  /// velocity is kept.
+  bool servo = false;
+  Real servo_force = 0.0;  ///< N, target F_push (σ_target × contact length × thickness)
+  Real servo_gain = 0.5;   ///< –, α in G = α/(K_c Δt); below 1 for a stable servo
+  Real servo_vmax = 0.0;   ///< m/s, speed cap (also the approach speed with no contact)
 };
 
 }  // namespace gbm

@@ -1,0 +1,214 @@
+"""Dense disc packings by PFC's bonded-material genesis (Potyondy & Cundall 2004), run on the C++
+engine: random placement at half size inside a vessel of four frictionless walls, radius
+expansion in stages, an isotropic stress installed by a uniform radius multiplier, and floaters
+(discs with fewer than 3 contacts) enlarged until at most 1 % remain.
+
+Python only orchestrates: the engine steps in chunks of hundreds of steps.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+from tqdm import tqdm
+
+from gbmpp.simulation import Simulation
+
+CHUNK = 250  # steps between equilibrium checks
+MIN_CONTACTS = 3  # a disc with fewer is a floater (PFC convention)
+
+
+@dataclass
+class Packing:
+    """A packed assembly in the box [0, width] × [0, height] (m)."""
+
+    positions: np.ndarray  # (N, 2) m
+    radii: np.ndarray  # (N,) m
+    width: float
+    height: float
+    stress: tuple[float, float]  # Pa, (σ_xx, σ_yy) on the vessel walls, compression +
+    n_floaters: int
+    mean_contacts: float  # contacts per disc (disc–disc counted for both, disc–wall once)
+    steps: int
+    stage_steps: dict[str, int]  # steps spent in each stage of the procedure
+
+    @property
+    def porosity(self) -> float:
+        """2D porosity 1 − Σπr²/(width·height) (overlaps neglected: they are ~1e-6 r)."""
+        return 1.0 - float(np.sum(np.pi * self.radii**2)) / (self.width * self.height)
+
+
+def uniform_radii(area: float, porosity: float, r_min: float, r_max: float,
+                  rng: np.random.Generator) -> np.ndarray:
+    """Radii uniform in [r_min, r_max] whose discs fill `area` to the target porosity exactly
+    (the count from N = A(1 − n)/(π⟨r²⟩), then one uniform scale, well under 1 %, for the rest)."""
+    mean_r2 = (r_min**2 + r_min * r_max + r_max**2) / 3.0
+    n = max(2, round(area * (1.0 - porosity) / (np.pi * mean_r2)))
+    r = rng.uniform(r_min, r_max, n)
+    return r * np.sqrt(area * (1.0 - porosity) / np.sum(np.pi * r**2))
+
+
+def _contact_counts(sim: Simulation) -> np.ndarray:
+    c = sim.contacts()
+    active = c["fn"] > 0
+    counts = np.bincount(c["i"][active], minlength=sim.n_particles)
+    counts += np.bincount(c["j"][active], minlength=sim.n_particles)
+    w = sim._core.wall_contacts()
+    counts += np.bincount(w["particle"][w["fn"] > 0], minlength=sim.n_particles)
+    return counts
+
+
+def _wall_stress(sim: Simulation, width: float, height: float) -> tuple[float, float]:
+    f = np.abs(sim.wall_forces())  # walls 0, 1: left, right; 2, 3: bottom, top
+    return (0.5 * (f[0, 0] + f[1, 0]) / height, 0.5 * (f[2, 1] + f[3, 1]) / width)
+
+
+class _Relaxer:
+    """Runs the engine in chunks until the force ratio is below a tolerance."""
+
+    def __init__(self, sim: Simulation, bar: tqdm) -> None:
+        self.sim, self.bar, self.steps = sim, bar, 0
+
+    def __call__(self, tol: float, max_steps: int, min_steps: int = CHUNK) -> None:
+        done = 0
+        while done < max_steps:
+            self.sim.run(CHUNK)
+            done += CHUNK
+            self.steps += CHUNK
+            self.bar.update(CHUNK)
+            if done >= min_steps and self.sim.force_ratio() < tol:
+                return
+
+
+def _wedge_all(centres: np.ndarray, radii: np.ndarray, p0: np.ndarray, r0: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Discs tangent to three discs (Apollonius, externally), batched: centres (B, 3, 2), radii
+    (B, 3); Newton on |p − c_k| − r_k = ρ from (p0 (B, 2), r0 (B,)). Returns p (B, 2), ρ (B,) and
+    a (B,) converged flag."""
+    p, rho = p0.astype(float).copy(), r0.astype(float).copy()
+    ok = np.ones(len(p), dtype=bool)
+    for _ in range(30):
+        d = p[:, None, :] - centres  # (B, 3, 2)
+        dist = np.linalg.norm(d, axis=2)
+        ok &= np.all(dist > 0, axis=1)
+        dist = np.where(dist > 0, dist, 1.0)
+        f = dist - radii - rho[:, None]
+        jac = np.concatenate([d / dist[:, :, None], -np.ones((len(p), 3, 1))], axis=2)
+        det_ok = np.abs(np.linalg.det(jac)) > 1e-12
+        ok &= det_ok
+        jac[~det_ok] = np.eye(3)
+        delta = np.linalg.solve(jac, -f[:, :, None])[:, :, 0]
+        p += delta[:, :2]
+        rho += delta[:, 2]
+        if np.all(np.max(np.abs(delta), axis=1) < 1e-12 * r0):
+            break
+    return p, rho, ok & np.all(np.isfinite(p), axis=1) & np.isfinite(rho)
+
+
+def _fix_floaters(sim: Simulation, floaters: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> int:
+    """Wedge each floater into its cage: move it and grow it (never shrink, at most 1.6×) so that
+    it just touches three of its 8 nearest neighbours and overlaps nothing else, which loads the
+    network far less than growing it in place. Returns how many were wedged."""
+    pos = np.array(sim.positions)
+    r = np.array(sim.radii)
+    nf = len(floaters)
+    k = min(len(pos), 12)
+    _, idx = cKDTree(pos).query(pos[floaters], k=k)
+    idx = idx[:, 1:]  # (F, k − 1), the floater itself dropped (it is its own nearest)
+    m = min(8, idx.shape[1])
+    trios = np.array([t for t in itertools.combinations(range(m), 3)])  # (T, 3)
+    nt = len(trios)
+    members = idx[:, trios]  # (F, T, 3)
+    p, rho, ok = _wedge_all(pos[members].reshape(-1, 3, 2), r[members].reshape(-1, 3),
+                            np.repeat(pos[floaters], nt, axis=0), np.repeat(r[floaters], nt))
+    p, rho, ok = p.reshape(nf, nt, 2), rho.reshape(nf, nt), ok.reshape(nf, nt)
+    r_f, x_f = r[floaters][:, None], pos[floaters][:, None, :]
+    ok &= (rho >= r_f) & (rho <= 1.6 * r_f) & (np.linalg.norm(p - x_f, axis=2) <= 1.5 * r_f)
+    ok &= np.minimum(np.min(p - lo, axis=2), np.min(hi - p, axis=2)) >= rho
+    # no overlap with the other nearest neighbours (the trio itself is tangent)
+    gaps = (np.linalg.norm(p[:, :, None, :] - pos[idx][:, None, :, :], axis=3)
+            - r[idx][:, None, :] - rho[:, :, None])  # (F, T, k − 1)
+    in_trio = np.zeros((nt, idx.shape[1]), dtype=bool)
+    in_trio[np.arange(nt)[:, None], trios] = True
+    ok &= np.all((gaps >= -1e-12 * r_f[:, :, None]) | in_trio[None], axis=2)
+    rho = np.where(ok, rho, np.inf)
+    best = np.argmin(rho, axis=1)
+    found = np.isfinite(rho[np.arange(nf), best])
+    rows = floaters[found]
+    pos[rows] = p[found, best[found]]
+    r[rows] = rho[found, best[found]] * (1 + 1e-6)  # a contact at the genesis overlap
+    sim.positions[:] = pos
+    sim.set_radii(r)
+    sim.velocities[floaters] = 0.0
+    return int(found.sum())
+
+
+def pack_box(width: float, height: float, radii: np.ndarray, *, seed: int, emod: float,
+             kratio: float, density: float | np.ndarray, isotropic_stress: float,
+             thickness: float = 1.0, threads: int | None = None, progress: bool = False,
+             label: str = "packing") -> Packing:
+    """Pack discs of the given radii in a width × height vessel at `isotropic_stress` (Pa).
+
+    emod, kratio: linear contact stiffness (deformability method) used while packing, friction 0.
+    The vessel keeps its size; the stress is set by the radii. Deterministic for a seed,
+    whatever the thread count (default: all cores).
+    """
+    rng = np.random.default_rng(seed)
+    r = np.asarray(radii, dtype=float).copy()
+    n = len(r)
+    start = 0.5
+    pos = np.column_stack([rng.uniform(start * r, width - start * r),
+                           rng.uniform(start * r, height - start * r)])
+    sim = Simulation(damping=0.7, thickness=thickness, num_threads=threads or os.cpu_count() or 1)
+    sim.add_discs(pos, start * r, density)
+    sim.set_linear(emod=emod, kratio=kratio, fric=0.0)
+    sim.add_wall((0.0, 0.0), (1.0, 0.0))
+    sim.add_wall((width, 0.0), (-1.0, 0.0))
+    sim.add_wall((0.0, 0.0), (0.0, 1.0))
+    sim.add_wall((0.0, height), (0.0, -1.0))
+    bar = tqdm(desc=label, unit="step", disable=not progress, leave=False)
+    relax = _Relaxer(sim, bar)
+    # 1. expansion to full size in stages (unjammed until the last ones, where the force ratio
+    #    means little, so each stage gets a fixed step count)
+    stages: dict[str, int] = {}
+    for scale in (0.6, 0.7, 0.8, 0.9, 0.95, 1.0):
+        sim.set_radii(scale * r)
+        relax(0.0, 4 * CHUNK)
+    stages["expansion"] = relax.steps
+    # 2. relaxed while jammed at a high stress (stiff: it relaxes fast), then brought down to
+    #    the target by uniform radius reductions, a decade of stress at a time, each relaxed
+    #    (σ ≈ 2E*·Δk in 2D at coordination ≈ 4). Near jamming the packing is soft and creeps,
+    #    so σ0 is approached from above through relaxed states; a wall servo from the start
+    #    took 100,000 steps without settling on 10,000 discs.
+    relax(1e-4, 40 * CHUNK)
+    for _ in range(60):
+        sigma = float(np.mean(_wall_stress(sim, width, height)))
+        if abs(sigma / isotropic_stress - 1) < 0.03:
+            break
+        if sigma > isotropic_stress:
+            step = -0.9 * (sigma - max(isotropic_stress, 0.1 * sigma)) / (2.0 * emod)
+        else:  # undershoot (it unjammed): grow back gently
+            step = 0.5 * (isotropic_stress - sigma) / (2.0 * emod)
+        r *= 1.0 + step
+        sim.set_radii(r)
+        relax(1e-3, 40 * CHUNK)
+    stages["stress"] = relax.steps - sum(stages.values())
+    # 3. floaters: wedge each into its cage (moved and grown to touch three neighbours); the few
+    #    that cannot be wedged (against a wall, no fitting cage) are left. This is the last step
+    #    before bonding: relaxing a near-jamming packing afterwards turns other discs into
+    #    rattlers (measured: 128 floaters → 18 after wedging → 91 after 2,000 more steps)
+    floaters = np.flatnonzero(_contact_counts(sim) < MIN_CONTACTS)
+    if len(floaters) > 0.01 * n:
+        _fix_floaters(sim, floaters, np.zeros(2), np.array([width, height]))
+        sim._core.refresh()
+    bar.close()
+    counts = _contact_counts(sim)
+    return Packing(
+        positions=np.array(sim.positions), radii=np.array(sim.radii), width=width, height=height,
+        stress=_wall_stress(sim, width, height),
+        n_floaters=int(np.count_nonzero(counts < MIN_CONTACTS)),
+        mean_contacts=float(counts.mean()), steps=relax.steps, stage_steps=stages)

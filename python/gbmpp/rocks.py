@@ -1,0 +1,304 @@
+"""Rock description: minerals (area fraction, grain-size distribution, density, parallel-bond
+micro-parameters, colour) and the rock (grain-boundary smooth joints, linear contacts, particle
+radii, porosity). Validated on construction; loadable from and savable to TOML; presets.
+
+Grain sizes are equivalent diameters d = 2√(A/π) of the grain polygons [m], uniform between
+``d_min`` and ``d_max`` (PFC's uniform size distribution). A mean and a standard deviation
+are accepted as the uniform distribution with those moments (``GrainSize.from_mean_sd``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import tomli_w
+
+from gbmpp.bonds import ParallelBond
+from gbmpp.joints import SmoothJoint
+
+FRACTION_TOLERANCE = 1e-6  # area fractions must sum to 1 within this (they are inputs, not data)
+# A random 2D packing cannot be denser than hexagonal close packing (porosity 0.093); above 0.4
+# the discs no longer form a connected solid at the low genesis stress.
+POROSITY_RANGE = (0.10, 0.40)
+
+
+def _finite_positive(name: str, value: float) -> None:
+    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+        raise ValueError(f"{name} = {value!r} is not allowed: it must be a finite number > 0")
+
+
+@dataclass(frozen=True)
+class GrainSize:
+    """Uniform distribution of grain equivalent diameters in [d_min, d_max] (m)."""
+
+    d_min: float
+    d_max: float
+
+    def __post_init__(self) -> None:
+        _finite_positive("d_min", self.d_min)
+        _finite_positive("d_max", self.d_max)
+        if self.d_max < self.d_min:
+            raise ValueError(f"d_max = {self.d_max} is not allowed: it must be >= d_min = "
+                             f"{self.d_min}")
+
+    @classmethod
+    def from_mean_sd(cls, mean: float, sd: float) -> GrainSize:
+        """The uniform distribution with this mean and standard deviation (m)."""
+        _finite_positive("grain size mean", mean)
+        if not (math.isfinite(sd) and sd >= 0):
+            raise ValueError(f"grain size sd = {sd!r} is not allowed: it must be finite and >= 0")
+        half = math.sqrt(3.0) * sd
+        if half >= mean:
+            raise ValueError(f"grain size sd = {sd} is too large for mean = {mean}: a uniform "
+                             f"distribution needs sd < mean/√3 = {mean / math.sqrt(3):.4g}")
+        return cls(mean - half, mean + half)
+
+    @property
+    def mean(self) -> float:
+        return 0.5 * (self.d_min + self.d_max)
+
+    @property
+    def sd(self) -> float:
+        return (self.d_max - self.d_min) / math.sqrt(12.0)
+
+
+@dataclass(frozen=True)
+class Mineral:
+    """One mineral phase. ``fraction`` is its area fraction in the rock."""
+
+    name: str
+    fraction: float
+    grain_size: GrainSize
+    density: float  # kg/m³
+    bond: ParallelBond
+    color: str = "#999999"
+
+    def __post_init__(self) -> None:
+        if not self.name or not isinstance(self.name, str):
+            raise ValueError(f"mineral name = {self.name!r} is not allowed: give a non-empty "
+                             "string")
+        if not (math.isfinite(self.fraction) and 0 < self.fraction <= 1):
+            raise ValueError(f"fraction of {self.name} = {self.fraction!r} is not allowed: it must "
+                             "lie in (0, 1]")
+        _finite_positive(f"density of {self.name}", self.density)
+
+
+@dataclass(frozen=True)
+class LinearContact:
+    """Linear contacts between discs (PFC ``linear``, deformability method)."""
+
+    emod: float  # Pa, E*
+    kratio: float  # kn/ks
+    fric: float = 0.5
+
+    def __post_init__(self) -> None:
+        _finite_positive("contact emod", self.emod)
+        _finite_positive("contact kratio", self.kratio)
+        if not (math.isfinite(self.fric) and self.fric >= 0):
+            raise ValueError(f"contact fric = {self.fric!r} is not allowed: it must be >= 0")
+
+
+@dataclass(frozen=True)
+class Rock:
+    """A rock: its minerals, grain-boundary joints, contacts and particle resolution."""
+
+    name: str
+    minerals: tuple[Mineral, ...]
+    joint: SmoothJoint
+    contact: LinearContact
+    radius_min: float  # m, smallest disc radius of the fine packing
+    radius_ratio: float = 1.66  # Rmax/Rmin
+    porosity: float = 0.16  # 2D porosity of the fine packing
+    isotropic_stress: float = 0.1e6  # Pa, installed at genesis
+    notes: Mapping[str, str] = field(default_factory=dict)  # where each number came from
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "minerals", tuple(self.minerals))
+        if not self.minerals:
+            raise ValueError("minerals is empty: a rock needs at least one mineral")
+        names = [m.name for m in self.minerals]
+        if len(set(names)) != len(names):
+            raise ValueError(f"mineral names must be unique, got {names}")
+        total = sum(m.fraction for m in self.minerals)
+        if abs(total - 1.0) > FRACTION_TOLERANCE:
+            listing = ", ".join(f"{m.name} {m.fraction}" for m in self.minerals)
+            raise ValueError(f"mineral fractions sum to {total:.6g} ({listing}): they must sum to "
+                             "1")
+        _finite_positive("radius_min", self.radius_min)
+        if not (math.isfinite(self.radius_ratio) and self.radius_ratio >= 1):
+            raise ValueError(f"radius_ratio = {self.radius_ratio!r} is not allowed: it must be "
+                             ">= 1")
+        lo, hi = POROSITY_RANGE
+        if not (math.isfinite(self.porosity) and lo <= self.porosity <= hi):
+            raise ValueError(f"porosity = {self.porosity!r} is not allowed: a random 2D packing "
+                             f"reaches {lo} to {hi}")
+        _finite_positive("isotropic_stress", self.isotropic_stress)
+        for m in self.minerals:
+            if m.grain_size.mean < 2 * self.radius_max:
+                raise ValueError(
+                    f"grain size of {m.name} (mean {m.grain_size.mean:.4g} m) is not allowed: it "
+                    f"must be at least one disc diameter, 2·radius_max = {2 * self.radius_max:.4g}"
+                    " m, or its grains hold no disc")
+
+    @property
+    def radius_max(self) -> float:
+        return self.radius_min * self.radius_ratio
+
+    def mineral_index(self, name: str) -> int:
+        for k, m in enumerate(self.minerals):
+            if m.name == name:
+                return k
+        raise ValueError(f"mineral {name!r} is not in rock {self.name!r}: "
+                         f"{[m.name for m in self.minerals]}")
+
+    # ------------------------------------------------------------------ TOML
+    def to_dict(self) -> dict[str, Any]:
+        def strip(obj: Any) -> dict[str, Any]:
+            return {k: v for k, v in dataclasses.asdict(obj).items() if v is not None}
+
+        return {
+            "name": self.name,
+            "radius_min": self.radius_min,
+            "radius_ratio": self.radius_ratio,
+            "porosity": self.porosity,
+            "isotropic_stress": self.isotropic_stress,
+            "contact": strip(self.contact),
+            "joint": strip(self.joint),
+            "minerals": [
+                {"name": m.name, "fraction": m.fraction, "d_min": m.grain_size.d_min,
+                 "d_max": m.grain_size.d_max, "density": m.density, "color": m.color,
+                 "bond": strip(m.bond)}
+                for m in self.minerals
+            ],
+            "notes": dict(self.notes),
+        }
+
+    def save(self, path: str | Path) -> None:
+        Path(path).write_text(tomli_w.dumps(self.to_dict()))
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], source: str = "rock") -> Rock:
+        return _rock_from_dict(data, source)
+
+
+def _take(table: Mapping[str, Any], allowed: Sequence[str], where: str,
+          required: Sequence[str] = ()) -> dict[str, Any]:
+    if not isinstance(table, Mapping):
+        raise ValueError(f"{where} must be a table, got {type(table).__name__}")
+    unknown = sorted(set(table) - set(allowed))
+    if unknown:
+        raise ValueError(f"{where}: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
+    missing = [k for k in required if k not in table]
+    if missing:
+        raise ValueError(f"{where}: missing key(s) {missing}")
+    return dict(table)
+
+
+def _fields(cls: type) -> list[str]:
+    return [f.name for f in dataclasses.fields(cls)]
+
+
+def _build(cls: type, table: Mapping[str, Any], where: str) -> Any:
+    try:
+        return cls(**table)
+    except TypeError as err:  # a wrong type reaching a constructor
+        raise ValueError(f"{where}: {err}") from None
+    except ValueError as err:
+        raise ValueError(f"{where}: {err}") from None
+
+
+def _rock_from_dict(data: Mapping[str, Any], source: str) -> Rock:
+    top = _take(data, ["name", "radius_min", "radius_ratio", "porosity", "isotropic_stress",
+                       "contact", "joint", "minerals", "notes"], source,
+                ["name", "radius_min", "contact", "joint", "minerals"])
+    contact = _build(LinearContact, _take(top.pop("contact"), _fields(LinearContact),
+                                          f"{source} [contact]"), f"{source} [contact]")
+    joint = _build(SmoothJoint, _take(top.pop("joint"), _fields(SmoothJoint), f"{source} [joint]"),
+                   f"{source} [joint]")
+    raw = top.pop("minerals")
+    if not isinstance(raw, list):
+        raise ValueError(f"{source}: minerals must be an array of tables ([[minerals]])")
+    minerals = []
+    for k, entry in enumerate(raw):
+        where = f"{source} minerals[{k}]"
+        m = _take(entry, ["name", "fraction", "d_min", "d_max", "density", "color", "bond"], where,
+                  ["name", "fraction", "d_min", "d_max", "density", "bond"])
+        bond = _build(ParallelBond, _take(m.pop("bond"), _fields(ParallelBond), f"{where}.bond"),
+                      f"{where}.bond")
+        size = _build(GrainSize, {"d_min": m.pop("d_min"), "d_max": m.pop("d_max")}, where)
+        minerals.append(_build(Mineral, m | {"grain_size": size, "bond": bond}, where))
+    return _build(Rock, top | {"contact": contact, "joint": joint, "minerals": tuple(minerals)},
+                  source)
+
+
+def load_rock(path: str | Path) -> Rock:
+    """Read a rock from a TOML file (the format ``Rock.save`` writes)."""
+    p = Path(path)
+    try:
+        data = tomllib.loads(p.read_text())
+    except FileNotFoundError:
+        raise ValueError(f"rock file {p} does not exist") from None
+    except tomllib.TOMLDecodeError as err:
+        raise ValueError(f"rock file {p} is not valid TOML: {err}") from None
+    return _rock_from_dict(data, str(p))
+
+
+# ---------------------------------------------------------------------- presets
+MM = 1e-3
+
+
+def ldb_granite() -> Rock:
+    """Lac du Bonnet granite before calibration. Every number carries its source in ``notes``;
+    "assumed" marks a value no source gives."""
+    # P&C 2004 BPM micro-parameters, the same for every mineral until calibration (issue 8)
+    bond = ParallelBond(pb_emod=62e9, pb_kratio=2.5, pb_ten=157e6, pb_coh=157e6, pb_fa=0.0)
+    radius_min = 0.27 * MM
+    radius_mean = radius_min * (1 + 1.66) / 2
+    sj_kn = 62e9 / (2 * radius_mean)  # assumed: the bond's k̄n between two mean-size discs
+    minerals = (
+        Mineral("quartz", 0.31, GrainSize(1.0 * MM, 3.0 * MM), 2650.0, bond, "#d9d9d9"),
+        Mineral("k-feldspar", 0.27, GrainSize(2.0 * MM, 4.0 * MM), 2560.0, bond, "#e8a27c"),
+        Mineral("plagioclase", 0.38, GrainSize(1.5 * MM, 3.5 * MM), 2680.0, bond, "#f4f1e1"),
+        Mineral("biotite", 0.04, GrainSize(0.9 * MM, 1.5 * MM), 3000.0, bond, "#3b3024"),
+    )
+    notes = {
+        "fractions": "quartz 31 %, K-feldspar 27 %, plagioclase 38 %, mica (biotite) 4 %: Zhao "
+                     "2016, RMRE 49:747 (as quoted by a third party; ../shared/reference/"
+                     "science.md §2)",
+        "grain_size": "assumed: no source gives LdB per-mineral grain sizes (Liu et al.'s table "
+                      "is not available). Means 2.0/3.0/2.5/1.2 mm (quartz/K-feldspar/"
+                      "plagioclase/biotite) follow 'medium-grained, mean about 2-4 mm'; the "
+                      "biotite minimum is set by the disc size",
+        "density": "textbook mineral densities (quartz 2650, K-feldspar 2560, plagioclase 2680, "
+                   "biotite 3000 kg/m³); rock mean 2650 vs 2630-2640 measured",
+        "radius": "R_min = 0.27 mm, R_max/R_min = 1.66: Potyondy & Cundall 2004 LdB BPM [M]",
+        "porosity": "0.16 and isotropic stress 0.1 MPa: PFC bonded-material genesis (P&C 2004)",
+        "contact": "E* = 62 GPa, kn/ks = 2.5, μ = 0.5: Potyondy & Cundall 2004 [M]",
+        "bond": "Ē* = 62 GPa, k̄n/k̄s = 2.5, σ̄c = c̄ = 157 MPa, φ̄ = 0, λ̄ = 1: Potyondy & "
+                "Cundall 2004 BPM [M], the same for every mineral before calibration",
+        "joint": "assumed: sj_kn = Ē*/(2R_mean), sj_ks = sj_kn/2.5, strengths half the bond's, "
+                 "μ = 0.5, no dilation; to be calibrated (issue 8)",
+    }
+    joint = SmoothJoint(sj_kn=sj_kn, sj_ks=sj_kn / 2.5, sj_fric=0.5, sj_da=0.0, sj_ten=78.5e6,
+                        sj_coh=78.5e6, sj_fa=0.0)
+    return Rock("ldb-granite", minerals, joint, LinearContact(62e9, 2.5, 0.5), radius_min,
+                notes=notes)
+
+
+PRESETS = {"ldb-granite": ldb_granite}
+
+
+def get(name_or_path: str | Path) -> Rock:
+    """A preset by name (``ldb-granite``) or a rock TOML file."""
+    key = str(name_or_path)
+    if key in PRESETS:
+        return PRESETS[key]()
+    if key.endswith(".toml") or Path(key).exists():
+        return load_rock(key)
+    raise ValueError(f"unknown rock {key!r}: use one of {sorted(PRESETS)} or a .toml file")

@@ -1,0 +1,220 @@
+"""A grain-based specimen: a bonded fine packing overlaid with polygonal grains. Contacts inside a
+grain get that mineral's parallel bond; contacts across grains get a smooth joint whose normal is
+the normal of the grain edge the centre line crosses (the nearest shared edge otherwise)."""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gbmpp.geometry import Outline, containing_polygon
+from gbmpp.grains import GrainStructure, build_grains
+from gbmpp.heterogeneity import design_heterogeneity, realised_heterogeneity
+from gbmpp.packing import Packing, pack_box, uniform_radii
+from gbmpp.rocks import Rock
+from gbmpp.simulation import Simulation
+
+SHAPES = ("rectangle", "disc")
+BOND_GAP = 1e-5  # × R_min: pairs closer than this get a bond or joint (PFC "bond gap")
+PARALLEL_TOLERANCE = 1e-3  # |n̂_j·û| below this: the edge is along the centre line, use û
+
+
+@dataclass
+class Specimen:
+    """A bonded GBM specimen ready for a lab test (walls not yet added)."""
+
+    rock: Rock
+    outline: Outline
+    seed: int
+    sim: Simulation
+    grains: GrainStructure
+    packing: Packing
+    particle_grain: np.ndarray  # (N,) grain index per disc
+    particle_mineral: np.ndarray  # (N,) mineral index per disc
+    n_bonds: int
+    n_joints: int
+    n_centre_line_normals: int  # joints whose grain edge was unusable (along the centre line)
+    heterogeneity: dict[str, dict[str, float]] = field(default_factory=dict)
+
+    @property
+    def n_particles(self) -> int:
+        return self.sim.n_particles
+
+    @property
+    def n_grains(self) -> int:
+        return self.grains.n_grains
+
+    @property
+    def heterogeneity_index(self) -> float:
+        """gbmpp's H = s/d̄ of the realised grains."""
+        return self.heterogeneity["realised"]["H"]
+
+    @property
+    def mean_grain_size(self) -> float:
+        """Realised rock mean grain size d̄ = Σ(φᵢ/d̄ᵢ)/Σ(φᵢ/d̄ᵢ²), m."""
+        return self.heterogeneity["realised"]["mean_grain_size_m"]
+
+    def area_fractions(self) -> dict[str, dict[str, float]]:
+        """Requested against realised area fraction per mineral."""
+        real = self.grains.area_fractions(len(self.rock.minerals))
+        return {m.name: {"requested": m.fraction, "realised": float(real[k])}
+                for k, m in enumerate(self.rock.minerals)}
+
+    def summary(self) -> dict[str, Any]:
+        return {
+            "rock": self.rock.name, "shape": self.outline.kind, "width_m": self.outline.width,
+            "height_m": self.outline.height, "seed": self.seed, "n_particles": self.n_particles,
+            "n_grains": self.n_grains, "n_bonds": self.n_bonds, "n_joints": self.n_joints,
+            "porosity": self.packing.porosity, "genesis_stress_pa": list(self.packing.stress),
+            "floaters": self.packing.n_floaters, "contacts_per_particle":
+                self.packing.mean_contacts, "heterogeneity": self.heterogeneity,
+            "area_fractions": self.area_fractions(),
+        }
+
+    def picture(self, path: str | Path, **kw: Any) -> Path:
+        """PNG of the specimen (grains by mineral, boundaries, discs); see gbmpp.plot."""
+        from gbmpp.plot import plot_specimen
+
+        return plot_specimen(self, path, **kw)
+
+
+def _check_size(name: str, value: float, rock: Rock) -> None:
+    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+        raise ValueError(f"{name} = {value!r} is not allowed: it must be a finite length > 0 m")
+    d_max = max(m.grain_size.d_max for m in rock.minerals)
+    if value < 3 * d_max:
+        raise ValueError(f"{name} = {value} m is not allowed: it must be at least 3 of the largest "
+                         f"grains (3 × {d_max} m)")
+
+
+def _segments_cross(p: np.ndarray, q: np.ndarray, a: np.ndarray, b: np.ndarray) -> bool:
+    def orient(u, v, w):
+        return (v[0] - u[0]) * (w[1] - u[1]) - (v[1] - u[1]) * (w[0] - u[0])
+
+    return (orient(p, q, a) * orient(p, q, b) <= 0) and (orient(a, b, p) * orient(a, b, q) <= 0)
+
+
+def _point_segment_distance(x: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    ab = b - a
+    t = np.clip(np.dot(x - a, ab) / max(np.dot(ab, ab), 1e-300), 0.0, 1.0)
+    return float(np.linalg.norm(a + t * ab - x))
+
+
+def joint_normals(grains: GrainStructure, ga: np.ndarray, gb: np.ndarray, xa: np.ndarray,
+                  xb: np.ndarray) -> tuple[np.ndarray, int]:
+    """(J, 2) unit joint normals for contacts between discs at xa, xb (J, 2) in grains ga ≠ gb:
+    the normal of the shared grain edge that the centre line crosses, else of the shared edge
+    nearest the contact point, else (near triple junctions, grains meeting at a point) of the
+    nearest edge of either grain; the centre line where that edge runs along it. Returns the
+    normals and how many fell back to the centre line."""
+    per_grain: dict[int, list[np.ndarray]] = {}
+    for (g, h), segs in grains.edges.items():
+        per_grain.setdefault(g, []).extend(segs)
+        per_grain.setdefault(h, []).extend(segs)
+    normals = np.zeros((len(ga), 2))
+    fallback = 0
+    for k in range(len(ga)):
+        a, b = xa[k], xb[k]
+        mid = 0.5 * (a + b)
+        segs = grains.edges.get((min(ga[k], gb[k]), max(ga[k], gb[k])), [])
+        chosen = next((s for s in segs if _segments_cross(a, b, s[0], s[1])), None)
+        if chosen is None:
+            pool = segs or per_grain.get(int(ga[k]), []) + per_grain.get(int(gb[k]), [])
+            if pool:
+                chosen = min(pool, key=lambda s: _point_segment_distance(mid, s[0], s[1]))
+        u = (b - a) / np.linalg.norm(b - a)
+        if chosen is None:
+            normals[k] = u
+            fallback += 1
+            continue
+        t = chosen[1] - chosen[0]
+        n = np.array([-t[1], t[0]]) / np.linalg.norm(t)
+        if abs(np.dot(n, u)) < PARALLEL_TOLERANCE:
+            n = u
+            fallback += 1
+        normals[k] = n
+    return normals, fallback
+
+
+def make_specimen(rock: Rock, *, shape: str = "rectangle", width: float = 0.05,
+                  height: float = 0.10, diameter: float = 0.05, seed: int = 1,
+                  grain_method: str = "voids", threads: int | None = None,
+                  progress: bool = False) -> Specimen:
+    """Build a GBM specimen of `rock`: a rectangle width × height (UCS, biaxial) or a disc of
+    `diameter` (Brazilian), in m. Deterministic for a seed."""
+    if shape not in SHAPES:
+        raise ValueError(f"shape = {shape!r} is not allowed: use one of {SHAPES}")
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ValueError(f"seed = {seed!r} is not allowed: it must be an integer >= 0")
+    if shape == "rectangle":
+        _check_size("width", width, rock)
+        _check_size("height", height, rock)
+        outline = Outline.rectangle(float(width), float(height))
+    else:
+        _check_size("diameter", diameter, rock)
+        outline = Outline.disc(float(diameter))
+    rng = np.random.default_rng(seed)
+    box_w, box_h = outline.width, outline.height
+
+    # fine packing (the specimen's discs), then the disc cut for a Brazilian specimen
+    radii = uniform_radii(box_w * box_h, rock.porosity, rock.radius_min, rock.radius_max, rng)
+    packing = pack_box(box_w, box_h, radii, seed=int(rng.integers(2**31)), emod=rock.contact.emod,
+                       kratio=rock.contact.kratio, density=2650.0,
+                       isotropic_stress=rock.isotropic_stress, threads=threads,
+                       progress=progress, label="specimen packing")
+    pos, rad = packing.positions, packing.radii
+    if shape == "disc":
+        keep = outline.contains(pos)
+        pos, rad = pos[keep], rad[keep]
+
+    grains = build_grains(rock, outline, seed=int(rng.integers(2**31)), method=grain_method,
+                          progress=progress)
+    owner = containing_polygon(pos, grains.polygons)
+    lost = np.flatnonzero(owner < 0)
+    if len(lost):  # on the outline's edge, outside every clipped polygon: the nearest seed
+        d2 = ((pos[lost, None, :] - grains.seeds[None, :, :]) ** 2).sum(axis=2)
+        owner[lost] = np.argmin(d2 - grains.seed_radii[None, :] ** 2, axis=1)
+    mineral = grains.mineral[owner]
+
+    sim = Simulation(damping=0.7, num_threads=threads or os.cpu_count() or 1)
+    tags = sim.add_discs(pos, rad, np.array([rock.minerals[k].density for k in mineral]))
+    sim.set_linear(emod=rock.contact.emod, kratio=rock.contact.kratio, fric=rock.contact.fric)
+    sim.grains[:] = owner
+    sim.minerals[:] = mineral
+    a, b = (np.asarray(v) for v in sim._core.pairs_within_gap(BOND_GAP * rock.radius_min))
+    row = np.empty(tags.max() + 1, dtype=np.int64)
+    row[tags] = np.arange(len(tags))
+    ga, gb = owner[row[a]], owner[row[b]]
+    inside = ga == gb
+    n_bonds = 0
+    for k, m in enumerate(rock.minerals):
+        sel = inside & (mineral[row[a]] == k)
+        if np.any(sel):
+            n_bonds += sim.add_parallel_bonds(a[sel], b[sel], m.bond)
+    across = ~inside
+    normals, fallback = joint_normals(grains, ga[across], gb[across], pos[row[a[across]]],
+                                      pos[row[b[across]]])
+    n_joints = sim.add_smooth_joints(a[across], b[across], rock.joint, normals) if np.any(
+        across) else 0
+    # the vessel is gone: relax the locked-in genesis stress into the bonds
+    for _ in range(40):
+        sim.run(250)
+        if sim.force_ratio() < 1e-4:
+            break
+
+    spec = Specimen(rock, outline, seed, sim, grains, packing, owner, mineral, n_bonds, n_joints,
+                    fallback)
+    whole = ~grains.clipped
+    spec.heterogeneity = {
+        "design": design_heterogeneity(rock),
+        "realised": realised_heterogeneity(grains.equivalent_diameter[whole],
+                                           grains.mineral[whole],
+                                           grains.area_fractions(len(rock.minerals)),
+                                           len(rock.minerals)),
+    }
+    return spec
