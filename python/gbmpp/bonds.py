@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,6 +40,14 @@ class ParallelBond:
                 raise ValueError(f"pb_emod = {self.pb_emod} is not allowed: it must be > 0 Pa")
             if not self.pb_kratio > 0:
                 raise ValueError(f"pb_kratio = {self.pb_kratio} is not allowed: it must be > 0")
+        for name in ("pb_ten", "pb_coh", "pb_kn", "pb_ks"):
+            value = getattr(self, name)
+            if value is not None and not (math.isfinite(value) and value >= 0.0):
+                raise ValueError(f"{name} = {value} is not allowed: it must be finite and >= 0")
+        if not (math.isfinite(self.pb_rmul) and self.pb_rmul > 0.0):
+            raise ValueError(f"pb_rmul = {self.pb_rmul} is not allowed: it must be finite and > 0")
+        if not 0.0 <= self.pb_mcf <= 1.0:
+            raise ValueError(f"pb_mcf = {self.pb_mcf} is not allowed: it must lie in [0, 1]")
         if not 0.0 <= self.pb_fa < 90.0:
             raise ValueError(f"pb_fa = {self.pb_fa} is not allowed: it must lie in [0, 90) deg")
 

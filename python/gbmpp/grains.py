@@ -192,8 +192,8 @@ def build_grains(rock: Rock, outline: Outline, *, seed: int, method: str = "void
     radii, minerals = grain_disc_radii(rock, width * height, rng)
     packing = pack_box(width, height, radii, seed=int(rng.integers(2**31)),
                        emod=rock.contact.emod, kratio=rock.contact.kratio, density=2650.0,
-                       isotropic_stress=rock.isotropic_stress, progress=progress,
-                       label="grain packing")
+                       isotropic_stress=rock.isotropic_stress, stress_tolerance=0.3,
+                       progress=progress, label="grain packing")  # only its geometry is used
     x = packing.positions - pad  # outline coordinates
     r = packing.radii
     tri, centres = _power_triangulation(x, r)

@@ -137,23 +137,42 @@ def _fix_floaters(sim: Simulation, floaters: np.ndarray, lo: np.ndarray, hi: np.
     ok &= np.all((gaps >= -1e-12 * r_f[:, :, None]) | in_trio[None], axis=2)
     rho = np.where(ok, rho, np.inf)
     best = np.argmin(rho, axis=1)
-    found = np.isfinite(rho[np.arange(nf), best])
-    rows = floaters[found]
-    pos[rows] = p[found, best[found]]
-    r[rows] = rho[found, best[found]] * (1 + 1e-6)  # a contact at the genesis overlap
+    found = np.flatnonzero(np.isfinite(rho[np.arange(nf), best]))
+    # accept one at a time against everything accepted so far: neighbouring floaters must not
+    # be wedged into the same hole, and a moved disc must clear discs beyond its 11 nearest
+    tree = cKDTree(pos)
+    reach = 2.0 * r.max()
+    moved = np.zeros(len(pos), dtype=bool)
+    wedged = 0
+    for f in found:
+        i = floaters[f]
+        new_p, new_r = p[f, best[f]], rho[f, best[f]] * (1 + 1e-6)  # contact at ~genesis overlap
+        near = np.array(tree.query_ball_point(new_p, new_r + reach), dtype=np.int64)
+        near = near[near != i]
+        trio = idx[f, trios[best[f]]]
+        others = near[~np.isin(near, trio) | moved[near]]
+        if len(others) and np.any(np.linalg.norm(pos[others] - new_p, axis=1) - r[others]
+                                  < new_r * (1 - 1e-5)):
+            continue
+        if np.any(moved[trio]):  # a cage member moved: its tangency no longer holds
+            continue
+        pos[i], r[i] = new_p, new_r
+        moved[i] = True
+        wedged += 1
     sim.positions[:] = pos
     sim.set_radii(r)
     sim.velocities[floaters] = 0.0
-    return int(found.sum())
+    return wedged
 
 
 def pack_box(width: float, height: float, radii: np.ndarray, *, seed: int, emod: float,
              kratio: float, density: float | np.ndarray, isotropic_stress: float,
-             thickness: float = 1.0, threads: int | None = None, progress: bool = False,
-             label: str = "packing") -> Packing:
+             thickness: float = 1.0, stress_tolerance: float = 0.03, threads: int | None = None,
+             progress: bool = False, label: str = "packing") -> Packing:
     """Pack discs of the given radii in a width × height vessel at `isotropic_stress` (Pa).
 
     emod, kratio: linear contact stiffness (deformability method) used while packing, friction 0.
+    stress_tolerance: relative band on the mean wall stress (the spec is 5 %).
     The vessel keeps its size; the stress is set by the radii. Deterministic for a seed,
     whatever the thread count (default: all cores).
     """
@@ -185,25 +204,31 @@ def pack_box(width: float, height: float, radii: np.ndarray, *, seed: int, emod:
     #    so σ0 is approached from above through relaxed states; a wall servo from the start
     #    took 100,000 steps without settling on 10,000 discs.
     relax(1e-4, 40 * CHUNK)
+    grow = 0.5 * isotropic_stress / (2.0 * emod)
     for _ in range(60):
         sigma = float(np.mean(_wall_stress(sim, width, height)))
-        if abs(sigma / isotropic_stress - 1) < 0.03:
+        if abs(sigma / isotropic_stress - 1) < stress_tolerance:
             break
         if sigma > isotropic_stress:
             step = -0.9 * (sigma - max(isotropic_stress, 0.1 * sigma)) / (2.0 * emod)
-        else:  # undershoot (it unjammed): grow back gently
-            step = 0.5 * (isotropic_stress - sigma) / (2.0 * emod)
+            grow = max(0.5 * isotropic_stress / (2.0 * emod), 0.25 * abs(step))
+        else:  # undershoot (it unjammed): grow back, doubling until it jams again
+            step = grow
+            grow *= 2.0
         r *= 1.0 + step
         sim.set_radii(r)
-        relax(1e-3, 40 * CHUNK)
+        relax(min(1e-2, stress_tolerance / 30), 40 * CHUNK)  # 1e-3 for the default 3 %
     stages["stress"] = relax.steps - sum(stages.values())
     # 3. floaters: wedge each into its cage (moved and grown to touch three neighbours); the few
     #    that cannot be wedged (against a wall, no fitting cage) are left. This is the last step
     #    before bonding: relaxing a near-jamming packing afterwards turns other discs into
     #    rattlers (measured: 128 floaters → 18 after wedging → 91 after 2,000 more steps)
-    floaters = np.flatnonzero(_contact_counts(sim) < MIN_CONTACTS)
-    if len(floaters) > 0.01 * n:
-        _fix_floaters(sim, floaters, np.zeros(2), np.array([width, height]))
+    for _ in range(3):  # later passes take the ones refused for a neighbour wedged before
+        floaters = np.flatnonzero(_contact_counts(sim) < MIN_CONTACTS)
+        if len(floaters) <= 0.01 * n:
+            break
+        if _fix_floaters(sim, floaters, np.zeros(2), np.array([width, height])) == 0:
+            break
         sim._core.refresh()
     bar.close()
     counts = _contact_counts(sim)

@@ -204,7 +204,24 @@ def _fields(cls: type) -> list[str]:
     return [f.name for f in dataclasses.fields(cls)]
 
 
+def _check_types(cls: type, table: Mapping[str, Any], where: str) -> None:
+    """Numbers where numbers belong, before any arithmetic sees a string."""
+    for f in dataclasses.fields(cls):
+        if f.name not in table:
+            continue
+        value, kind = table[f.name], str(f.type)
+        if kind.startswith("float") and (isinstance(value, bool)
+                                          or not isinstance(value, int | float)):
+            raise ValueError(f"{where}: {f.name} = {value!r} is not allowed: it must be a number")
+        if kind == "bool" and not isinstance(value, bool):
+            raise ValueError(f"{where}: {f.name} = {value!r} is not allowed: it must be true or "
+                             "false")
+        if kind == "str" and not isinstance(value, str):
+            raise ValueError(f"{where}: {f.name} = {value!r} is not allowed: it must be a string")
+
+
 def _build(cls: type, table: Mapping[str, Any], where: str) -> Any:
+    _check_types(cls, table, where)
     try:
         return cls(**table)
     except TypeError as err:  # a wrong type reaching a constructor

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from gbmpp.geometry import Outline, containing_polygon
-from gbmpp.grains import GrainStructure, build_grains
+from gbmpp.grains import METHODS, GrainStructure, build_grains
 from gbmpp.heterogeneity import design_heterogeneity, realised_heterogeneity
 from gbmpp.packing import Packing, pack_box, uniform_radii
 from gbmpp.rocks import Rock
@@ -149,6 +149,8 @@ def make_specimen(rock: Rock, *, shape: str = "rectangle", width: float = 0.05,
     `diameter` (Brazilian), in m. Deterministic for a seed."""
     if shape not in SHAPES:
         raise ValueError(f"shape = {shape!r} is not allowed: use one of {SHAPES}")
+    if grain_method not in METHODS:
+        raise ValueError(f"grain method = {grain_method!r} is not allowed: use one of {METHODS}")
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed = {seed!r} is not allowed: it must be an integer >= 0")
     if shape == "rectangle":

@@ -44,3 +44,18 @@ def two_discs() -> gbmpp.Simulation:
 @pytest.fixture
 def box_packing() -> gbmpp.Simulation:
     return make_box_packing()
+
+
+def small_rock():
+    """LdB granite at a coarser resolution, for fast specimen tests: discs of 0.4–0.66 mm and
+    grains of 2–5 mm (so every grain holds several discs)."""
+    import dataclasses
+
+    from gbmpp import rocks
+    from gbmpp.rocks import GrainSize
+
+    rock = rocks.ldb_granite()
+    sizes = [(2.0e-3, 4.0e-3), (3.0e-3, 5.0e-3), (2.5e-3, 4.5e-3), (1.6e-3, 2.4e-3)]
+    minerals = tuple(dataclasses.replace(m, grain_size=GrainSize(*s))
+                     for m, s in zip(rock.minerals, sizes, strict=True))
+    return dataclasses.replace(rock, minerals=minerals, radius_min=0.4e-3)

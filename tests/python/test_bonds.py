@@ -150,10 +150,10 @@ def test_energy_balance_through_bond_failure():
 @pytest.mark.parametrize(
     ("kw", "match"),
     [
-        ({"pb_ten": -1.0}, r"pb_ten\[0\] = -1 .*>= 0"),
-        ({"pb_coh": -1.0}, r"pb_coh\[0\] = -1"),
-        ({"pb_kn": -1.0}, r"pb_kn\[0\] = -1"),
-        ({"pb_rmul": 0.0}, r"pb_rmul\[0\] = 0 .*> 0"),
+        ({"pb_ten": -1.0}, r"pb_ten = -1.0 .*>= 0"),
+        ({"pb_coh": -1.0}, r"pb_coh = -1.0"),
+        ({"pb_kn": -1.0}, r"pb_kn = -1.0"),
+        ({"pb_rmul": 0.0}, r"pb_rmul = 0.0 .*> 0"),
     ],
 )
 def test_bad_bond_parameters(kw, match):
@@ -163,6 +163,17 @@ def test_bad_bond_parameters(kw, match):
     with pytest.raises(ValueError, match=match):
         sim.bond_contacts(gbmpp.ParallelBond(**params), gap=1e-9)
     assert sim.bonds()["state"].size == 0  # nothing half-installed
+
+
+def test_engine_checks_bond_arrays_too():
+    # the engine validates on its own (arrays can reach it without the dataclass)
+    sim = gbmpp.Simulation()
+    sim.add_discs([[0.0, 0.0], [2 * R, 0.0]], R, 2600.0)
+    with pytest.raises(ValueError, match=r"pb_ten\[0\] = -1 .*>= 0"):
+        sim._core.add_parallel_bonds([0], [1], [KN], [KS], [-1.0], [COH], [0.0], [1.0], [1.0])
+    with pytest.raises(ValueError, match=r"pb_rmul\[0\] = 0 .*> 0"):
+        sim._core.add_parallel_bonds([0], [1], [KN], [KS], [TEN], [COH], [0.0], [0.0], [1.0])
+    assert sim.bonds()["state"].size == 0
 
 
 def test_bond_to_self_or_missing_tag_or_twice():

@@ -1,0 +1,52 @@
+"""Packing genesis (PFC bonded-material procedure) on the engine: porosity, isotropic stress,
+floaters, coordination, determinism."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from gbmpp.packing import pack_box, uniform_radii
+
+W, H = 0.015, 0.03  # m: ~700 discs of 0.3–0.5 mm
+R_MIN, R_MAX = 0.3e-3, 0.5e-3
+SIGMA0 = 0.1e6
+
+
+def pack(seed=1, threads=None):
+    rng = np.random.default_rng(seed)
+    radii = uniform_radii(W * H, 0.16, R_MIN, R_MAX, rng)
+    return pack_box(W, H, radii, seed=seed, emod=62e9, kratio=2.5, density=2650.0,
+                    isotropic_stress=SIGMA0, threads=threads)
+
+
+@pytest.fixture(scope="module")
+def packing():
+    return pack()
+
+
+def test_uniform_radii_meet_the_porosity_exactly():
+    r = uniform_radii(W * H, 0.16, R_MIN, R_MAX, np.random.default_rng(0))
+    assert 1 - np.sum(np.pi * r**2) / (W * H) == pytest.approx(0.16, abs=1e-12)
+    assert r.min() >= 0.99 * R_MIN and r.max() <= 1.01 * R_MAX
+
+
+def test_packing_meets_the_genesis_targets(packing):
+    assert abs(packing.porosity - 0.16) < 0.01
+    sx, sy = packing.stress
+    assert 0.5 * (sx + sy) == pytest.approx(SIGMA0, rel=0.05)
+    assert sx == pytest.approx(SIGMA0, rel=0.15) and sy == pytest.approx(SIGMA0, rel=0.15)
+    assert packing.n_floaters <= 0.01 * len(packing.radii)
+    # frictionless random packing: isostatic Z = 4 less the rattlers and the walls' deficit
+    assert 3.5 <= packing.mean_contacts <= 4.5
+    # inside the vessel up to the wall overlaps, ~σ0·r/E* on average (1.6e-6 r), 1e-5 r at most
+    x, r = packing.positions, packing.radii
+    tol = 1e-4 * R_MIN
+    assert np.all(x - r[:, None] >= -tol)
+    assert np.all(x[:, 0] + r <= W + tol) and np.all(x[:, 1] + r <= H + tol)
+
+
+def test_packing_is_deterministic_for_any_thread_count(packing):
+    again = pack(threads=1)
+    np.testing.assert_array_equal(again.positions, packing.positions)
+    np.testing.assert_array_equal(again.radii, packing.radii)

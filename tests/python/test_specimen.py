@@ -1,0 +1,125 @@
+"""GBM specimens: overlay, contact classification (bond xor joint), joint normals from the grain
+edges, heterogeneity, picture, shapes, determinism, bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import small_rock
+
+from gbmpp.geometry import containing_polygon
+from gbmpp.specimen import BOND_GAP, joint_normals, make_specimen
+
+
+@pytest.fixture(scope="module")
+def rock():
+    return small_rock()
+
+
+@pytest.fixture(scope="module")
+def spec(rock):
+    return make_specimen(rock, width=0.025, height=0.05, seed=3)
+
+
+def link_table(spec):
+    b, j = spec.sim.bonds(), spec.sim.joints()
+    return b, j
+
+
+def test_every_contact_is_a_bond_xor_a_joint(spec):
+    b, j = link_table(spec)
+    bonds = {(min(x, y), max(x, y)) for x, y in zip(b["tag_a"], b["tag_b"], strict=True)}
+    joints = {(min(x, y), max(x, y)) for x, y in zip(j["tag_a"], j["tag_b"], strict=True)}
+    assert bonds.isdisjoint(joints)
+    assert len(bonds) == len(b["tag_a"]) and len(joints) == len(j["tag_a"])
+    # every pair within the bond gap got one of them: none is left to link
+    left = spec.sim._core.pairs_within_gap(BOND_GAP * spec.rock.radius_min)[0]
+    assert len(left) == 0
+    grain = np.array(spec.sim.grains)
+    assert np.all(grain[b["tag_a"]] == grain[b["tag_b"]])  # tags are rows: nothing was removed
+    assert np.all(grain[j["tag_a"]] != grain[j["tag_b"]])
+    assert spec.n_bonds == len(bonds) and spec.n_joints == len(joints)
+    # bonds carry their mineral's parameters: one intragrain bond per disc at least
+    assert len(bonds) > spec.n_particles and len(joints) > 0.1 * len(bonds)
+
+
+def test_discs_join_the_grain_containing_their_centre(spec):
+    owner = containing_polygon(np.array(spec.packing.positions), spec.grains.polygons)
+    inside = owner >= 0
+    assert np.mean(inside) > 0.995
+    assert np.array_equal(owner[inside], spec.particle_grain[inside])
+    assert np.array_equal(spec.particle_mineral, spec.grains.mineral[spec.particle_grain])
+    assert np.array_equal(np.array(spec.sim.minerals), spec.particle_mineral)
+
+
+def test_joint_normals_are_the_grain_edge_normals(spec):
+    j = spec.sim.joints()
+    x = np.array(spec.packing.positions)
+    ga, gb = spec.particle_grain[j["tag_a"]], spec.particle_grain[j["tag_b"]]
+    normals, _ = joint_normals(spec.grains, ga, gb, x[j["tag_a"]], x[j["tag_b"]])
+    stored = np.column_stack([j["nx"], j["ny"]])
+    # the engine only flips the sign (to point from the first particle's side to the second's)
+    np.testing.assert_allclose(np.abs(np.einsum("ij,ij->i", normals, stored)), 1.0, atol=1e-12)
+    crossing = 0
+    for k in range(len(ga)):
+        segs = spec.grains.edges.get((min(ga[k], gb[k]), max(ga[k], gb[k])), [])
+        for s in segs:
+            t = (s[1] - s[0]) / np.linalg.norm(s[1] - s[0])
+            if abs(np.dot(t, stored[k])) < 1e-9:  # perpendicular to one of the shared edges
+                crossing += 1
+                break
+    # all but the fallbacks (grains meeting at a point, discs near a triple junction) sit on a
+    # shared edge of their two grains
+    assert crossing >= 0.85 * len(ga)  # measured 0.90
+    u = x[j["tag_b"]] - x[j["tag_a"]]
+    assert np.all(np.einsum("ij,ij->i", stored, u) > 0)
+
+
+def test_heterogeneity_and_fractions_are_reported(spec, rock):
+    design, real = spec.heterogeneity["design"], spec.heterogeneity["realised"]
+    for h in (design, real):
+        assert h["H"] > 0 and h["H_m"] >= 0 and h["H_R"] > 0 and h["mean_grain_size_m"] > 0
+    assert spec.heterogeneity_index == real["H"]
+    assert real["mean_grain_size_m"] == pytest.approx(design["mean_grain_size_m"], rel=0.25)
+    fractions = spec.area_fractions()
+    assert set(fractions) == {m.name for m in rock.minerals}
+    for name, f in fractions.items():
+        assert abs(f["realised"] - f["requested"]) < 0.02, name
+
+
+def test_specimen_is_relaxed_and_finite(spec):
+    assert np.all(np.isfinite(spec.sim.positions))
+    assert spec.sim.force_ratio() < 1e-3
+    assert len(spec.sim.cracks()["step"]) == 0  # relaxing the genesis stress breaks nothing
+
+
+def test_picture(spec, tmp_path):
+    path = spec.picture(tmp_path / "specimen.png", dpi=100)
+    data = path.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
+
+
+def test_disc_specimen_and_determinism(rock):
+    a = make_specimen(rock, shape="disc", diameter=0.03, seed=5)
+    x = np.array(a.sim.positions)
+    assert np.all(np.hypot(x[:, 0] - 0.015, x[:, 1] - 0.015) <= 0.015)
+    assert a.grains.coverage == pytest.approx(1.0, abs=0.005)
+    b = make_specimen(rock, shape="disc", diameter=0.03, seed=5, threads=1)
+    np.testing.assert_array_equal(np.array(b.sim.positions), x)
+    np.testing.assert_array_equal(b.sim.bonds()["tag_a"], a.sim.bonds()["tag_a"])
+    np.testing.assert_array_equal(b.sim.joints()["nx"], a.sim.joints()["nx"])
+
+
+@pytest.mark.parametrize(
+    ("kw", "match"),
+    [
+        ({"shape": "cube"}, r"shape = 'cube' is not allowed"),
+        ({"width": -0.05}, r"width = -0.05 is not allowed: it must be a finite length > 0"),
+        ({"height": 0.005}, r"height = 0.005 m is not allowed: it must be at least 3"),
+        ({"seed": -1}, r"seed = -1 is not allowed"),
+        ({"grain_method": "delaunay"}, r"grain method = 'delaunay' is not allowed"),
+    ],
+)
+def test_bad_specimen_input(rock, kw, match):
+    with pytest.raises(ValueError, match=match):
+        make_specimen(rock, **kw)
