@@ -185,6 +185,7 @@ def pack_box(width: float, height: float, radii: np.ndarray, *, seed: int, emod:
     sim = Simulation(damping=0.7, thickness=thickness, num_threads=threads or os.cpu_count() or 1)
     sim.add_discs(pos, start * r, density)
     sim.set_linear(emod=emod, kratio=kratio, fric=0.0)
+    sim._core.track_energy = False  # not needed here: 10–25 % of the step
     sim.add_wall((0.0, 0.0), (1.0, 0.0))
     sim.add_wall((width, 0.0), (-1.0, 0.0))
     sim.add_wall((0.0, 0.0), (0.0, 1.0))
@@ -194,9 +195,11 @@ def pack_box(width: float, height: float, radii: np.ndarray, *, seed: int, emod:
     # 1. expansion to full size in stages (unjammed until the last ones, where the force ratio
     #    means little, so each stage gets a fixed step count)
     stages: dict[str, int] = {}
+    sim.skin = 1.0 * float(r.min())  # the discs move far while expanding: fewer list rebuilds
     for scale in (0.6, 0.7, 0.8, 0.9, 0.95, 1.0):
         sim.set_radii(scale * r)
         relax(0.0, 4 * CHUNK)
+    sim.skin = 0.0  # back to the default, 0.2 R_min
     stages["expansion"] = relax.steps
     # 2. relaxed while jammed at a high stress (stiff: it relaxes fast), then brought down to
     #    the target by uniform radius reductions, a decade of stress at a time, each relaxed

@@ -1,0 +1,48 @@
+"""Genesis time of a Lac du Bonnet specimen (default 50 × 100 mm, R_min = 0.27 mm): wall time
+of each stage and the genesis figures (porosity, stress, floaters, fractions)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import time
+
+from gbmpp import rocks
+from gbmpp.specimen import make_specimen
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--width", type=float, default=0.05)
+    ap.add_argument("--height", type=float, default=0.10)
+    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--threads", type=int, default=None)
+    args = ap.parse_args()
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                            text=True).stdout.strip()
+    print(f"# {time.strftime('%Y-%m-%d')} {platform.machine()} {os.cpu_count()} cpus, "
+          f"commit {commit}")
+    for seed in args.seeds:
+        t0 = time.perf_counter()
+        spec = make_specimen(rocks.ldb_granite(), width=args.width, height=args.height,
+                             seed=seed, threads=args.threads)
+        wall = time.perf_counter() - t0
+        s = spec.summary()
+        worst = max(abs(f["realised"] - f["requested"]) for f in s["area_fractions"].values())
+        print(json.dumps({
+            "seed": seed, "wall_s": round(wall, 1), "n_particles": s["n_particles"],
+            "n_grains": s["n_grains"], "steps": spec.packing.steps,
+            "porosity": round(s["porosity"], 4),
+            "stress_mpa": [round(x / 1e6, 4) for x in s["genesis_stress_pa"]],
+            "floaters": s["floaters"],
+            "contacts_per_particle": round(s["contacts_per_particle"], 3),
+            "worst_fraction_error": round(worst, 4),
+            "H_design": round(s["heterogeneity"]["design"]["H"], 4),
+            "H_realised": round(s["heterogeneity"]["realised"]["H"], 4)}))
+
+
+if __name__ == "__main__":
+    main()
