@@ -1,24 +1,127 @@
-"""Command-line entry point ``gbmpp``."""
+"""Command-line entry point ``gbmpp``: ``ucs``, ``specimen``, ``report``, ``demo``.
+
+Errors in arguments or rock files print one clear line and exit with status 2 (usage) or 1
+(bad value, failed run); no traceback.
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
+import warnings
+from pathlib import Path
 
 import gbmpp
 
 
-def main(argv: list[str] | None = None) -> int:
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed: it must be > 0")
+    return value
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed: it must be >= 0")
+    return value
+
+
+def _specimen_args(p: argparse.ArgumentParser, shape: str) -> None:
+    p.add_argument("--rock", default="ldb-granite",
+                   help="preset name (ldb-granite) or a rock .toml file")
+    if shape == "rectangle":
+        p.add_argument("--width", type=_positive, default=0.05, help="m (default 0.05)")
+        p.add_argument("--height", type=_positive, default=0.10, help="m (default 0.10)")
+    p.add_argument("--seed", type=_seed, default=1)
+    p.add_argument("--grains", choices=("voids", "laguerre"), default="voids",
+                   help="grain polygons: voids of the grain packing (Potyondy) or Laguerre")
+    p.add_argument("--threads", type=int, default=None, help="OpenMP threads (default: all)")
+    p.add_argument("--out", type=Path, default=Path("out"), help="output directory")
+    p.add_argument("--quiet", action="store_true", help="no progress bars")
+
+
+def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="gbmpp", description="grain-based model of brittle rock")
     ap.add_argument("--version", action="version", version=f"gbmpp {gbmpp.__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
-    sub.add_parser("demo", help="granular packing compressed between two platens")
-    args, rest = ap.parse_known_args(argv)
+    p = sub.add_parser("ucs", help="uniaxial compression test of a rectangular specimen")
+    _specimen_args(p, "rectangle")
+    p.add_argument("--strain-rate", type=_positive, default=1.0, help="1/s (default 1)")
+    p.add_argument("--stop", type=_positive, default=0.8,
+                   help="stop once the stress falls below this fraction of the peak")
+    p = sub.add_parser("specimen", help="build a specimen and write its picture and summary")
+    _specimen_args(p, "rectangle")
+    p = sub.add_parser("report", help="re-draw report.png from a test's output directory")
+    p.add_argument("dir", type=Path)
+    sub.add_parser("demo", help="the LdB granite UCS test (make demo)")
+    return ap
+
+
+def _make_specimen(args: argparse.Namespace) -> gbmpp.Specimen:
+    rock = gbmpp.rocks.get(args.rock)
+    return gbmpp.make_specimen(rock, width=args.width, height=args.height, seed=args.seed,
+                               grain_method=args.grains, threads=args.threads,
+                               progress=not args.quiet)
+
+
+def _run(args: argparse.Namespace) -> int:
     if args.command == "demo":
         from gbmpp import demo
 
-        demo.main(rest)
+        demo.main([])
+        return 0
+    if args.command == "report":
+        from gbmpp.report import plot_report
+        from gbmpp.results import TestResult
+
+        res = TestResult.load(args.dir)
+        print(plot_report(res, args.dir / "report.png"))
+        return 0
+    spec = _make_specimen(args)
+    args.out.mkdir(parents=True, exist_ok=True)
+    if args.command == "specimen":
+        spec.picture(args.out / "specimen.png")
+        (args.out / "specimen.json").write_text(json.dumps(spec.summary(), indent=2,
+                                                           default=float) + "\n")
+        print(f"{spec.n_particles} discs, {spec.n_grains} grains, H = "
+              f"{spec.heterogeneity_index:.3f}; wrote {args.out}/specimen.png, specimen.json")
+        return 0
+    from gbmpp.protocols import ucs
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        res = ucs(spec, strain_rate=args.strain_rate, stop_fraction=args.stop,
+                  progress=not args.quiet)
+    for w in caught:
+        print(f"warning: {w.message}", file=sys.stderr)
+    res.save(args.out)
+    s = res.summary
+    print(f"UCS {s['peak_stress_pa'] / 1e6:.1f} MPa, E {s['youngs_modulus_pa'] / 1e9:.1f} GPa, "
+          f"nu {s['poisson_ratio']:.3f}, sigma_ci {s['crack_initiation_pa'] / 1e6:.1f} MPa, "
+          f"sigma_cd {s['crack_damage_pa'] / 1e6:.1f} MPa, {s['cracks']['total']} cracks; "
+          f"wrote {args.out}/summary.json, history.csv, cracks.csv, report.png")
     return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        return _run(args)
+    except (ValueError, OSError) as err:
+        print(f"gbmpp {args.command}: error: {err}", file=sys.stderr)
+        return 1
+    except gbmpp.SimulationError as err:
+        print(f"gbmpp {args.command}: the run failed: {err}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

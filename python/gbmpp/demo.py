@@ -1,80 +1,59 @@
-"""``make demo``: the most complete end-to-end job gbmpp has today.
+"""``make demo``: the Lac du Bonnet granite UCS test with its report.
 
-A loose granular packing of ~1,700 polydisperse discs (radii 0.4–0.66 mm, linear contacts with
-friction 0.5) in a box is compressed between two platens: side walls fixed, the top platen driven
-down at constant speed. It prints the axial and lateral stress against the axial strain (the
-loose packing densifies and the lateral stress builds up), and the energy balance of the run.
+Builds a 50 × 100 mm LdB specimen (about 10,000 discs, 1,300 grains; preset before calibration),
+loads it between frictionless platens at 1/s to 80 % post-peak, and writes out/demo/: the
+specimen picture, summary.json, history.csv, cracks.csv and report.png.
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+import warnings
+from pathlib import Path
 
-import numpy as np
-
-from gbmpp import Simulation
-
-
-def build_packing(width: float, height: float, rmin: float, ratio: float, seed: int) -> Simulation:
-    """Discs on a jittered grid (non-overlapping) inside four frictionless walls."""
-    rng = np.random.default_rng(seed)
-    rmax = ratio * rmin
-    pitch = 2.0 * rmax * 1.02
-    nx, ny = int(width / pitch), int(height / pitch)
-    gx, gy = np.meshgrid(np.arange(nx), np.arange(ny))
-    pos = np.column_stack([(gx.ravel() + 0.5) * pitch, (gy.ravel() + 0.5) * pitch])
-    radius = rng.uniform(rmin, rmax, size=len(pos))
-    pos += rng.uniform(-1, 1, size=pos.shape) * (pitch / 2 - radius)[:, None]
-
-    sim = Simulation(damping=0.7)
-    sim.add_discs(pos, radius, density=2650.0)
-    sim.set_linear(emod=1e8, kratio=2.5, fric=0.5)
-    sim.add_wall((0.0, 0.0), (1.0, 0.0))  # left
-    sim.add_wall((nx * pitch, 0.0), (-1.0, 0.0))  # right
-    sim.add_wall((0.0, 0.0), (0.0, 1.0))  # bottom platen
-    sim.add_wall((0.0, ny * pitch), (0.0, -1.0))  # top platen
-    return sim
+from gbmpp import make_specimen, rocks
+from gbmpp.protocols import ucs
 
 
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--width", type=float, default=0.04, help="box width [m]")
-    ap.add_argument("--height", type=float, default=0.08, help="box height [m]")
-    ap.add_argument("--rmin", type=float, default=0.4e-3, help="smallest radius [m]")
-    ap.add_argument("--strain", type=float, default=0.35, help="final axial strain")
+    ap.add_argument("--width", type=float, default=0.05)
+    ap.add_argument("--height", type=float, default=0.10)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--out", type=Path, default=Path("out/demo"))
     args = ap.parse_args(argv)
-
     t0 = time.perf_counter()
-    sim = build_packing(args.width, args.height, args.rmin, 1.66, args.seed)
-    print(f"gbmpp demo: {sim.n_particles} discs, box {args.width * 1e3:.0f} x "
-          f"{args.height * 1e3:.0f} mm, linear contacts E* = 100 MPa, mu = 0.5")
-    width = sim.wall(1)["point"][0] - sim.wall(0)["point"][0]
-    h0 = sim.wall(3)["point"][1] - sim.wall(2)["point"][1]
-    speed = 0.1  # m/s, a strain rate of ~1.3 /s: ~400 wave transits over the test
-    sim.set_wall_velocity(3, (0.0, -speed))
-    n_rows = 25
-    print(f"{'axial strain':>14} {'axial stress [kPa]':>20} {'lateral stress [kPa]':>22}")
-    sim.run(1)
-    e0 = sim.energy()
-    for row in range(1, n_rows + 1):
-        # run until the platen has moved to the next printed strain (the timestep may change)
-        target = h0 * (1.0 - args.strain * row / n_rows)
-        while (h := sim.wall(3)["point"][1] - sim.wall(2)["point"][1]) > target:
-            sim.run(max(1, int((h - target) / speed / sim.timestep)))
-        f = sim.wall_forces()  # force of the particles on each wall; compression positive below
-        axial = 0.5 * (f[3, 1] - f[2, 1]) / width
-        lateral = 0.5 * (f[1, 0] - f[0, 0]) / h
-        print(f"{(h0 - h) / h0:14.4f} {axial / 1e3:20.2f} {lateral / 1e3:22.2f}")
-    e = sim.energy()
-    stored = e["kinetic"] + e["strain"] - e0["kinetic"] - e0["strain"]
-    lost = sum(e[k] - e0[k] for k in ("dissipated_damping", "dissipated_friction"))
-    work = sum(e[k] - e0[k] for k in ("work_boundary", "work_body"))
-    print(f"energy [J/m]: work in {work:.4g}, stored {stored:.4g}, dissipated {lost:.4g}, "
-          f"imbalance {(work - stored - lost) / max(abs(work), 1e-30):+.2%}")
-    print(f"{sim.step} steps, dt = {sim.timestep:.3g} s, "
-          f"{time.perf_counter() - t0:.1f} s wall time")
+    rock = rocks.ldb_granite()
+    spec = make_specimen(rock, width=args.width, height=args.height, seed=args.seed,
+                         progress=True)
+    t1 = time.perf_counter()
+    args.out.mkdir(parents=True, exist_ok=True)
+    spec.picture(args.out / "specimen.png")
+    print(f"specimen: {spec.n_particles} discs, {spec.n_grains} grains, porosity "
+          f"{spec.packing.porosity:.3f}, H = {spec.heterogeneity_index:.3f}, "
+          f"d = {spec.mean_grain_size * 1e3:.2f} mm ({t1 - t0:.0f} s)")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        res = ucs(spec, progress=True)
+    res.save(args.out)
+    t2 = time.perf_counter()
+    s, th = res.summary, res.summary["thresholds"]
+    print(f"UCS test ({s['steps']} steps, {t2 - t1:.0f} s):")
+    print(f"  peak stress        {s['peak_stress_pa'] / 1e6:8.1f} MPa")
+    print(f"  Young's modulus    {s['youngs_modulus_pa'] / 1e9:8.1f} GPa (tangent at 50 % of peak)")
+    print(f"  Poisson's ratio    {s['poisson_ratio']:8.3f}")
+    for key, name in (("ci_lsr", "lateral strain response"), ("ci_cvs", "crack volumetric"),
+                      ("ci_crack_onset", "first crack"), ("ci_crack_fraction", "1 % of cracks")):
+        print(f"  sigma_ci           {th[key] / 1e6:8.1f} MPa ({name})")
+    print(f"  sigma_cd           {th['cd_volumetric'] / 1e6:8.1f} MPa (volumetric reversal)")
+    c = s["cracks"]
+    print(f"  cracks             {c['total']:8d} ({c['intragrain']} intragrain, "
+          f"{c['grain_boundary']} grain boundary; {c['tensile']} tensile, {c['shear']} shear)")
+    for w in caught:
+        print(f"  warning: {w.message}")
+    print(f"wrote {args.out}/specimen.png, report.png, summary.json, history.csv, cracks.csv "
+          f"({t2 - t0:.0f} s in all). The preset is not calibrated yet (issue 8).")
 
 
 if __name__ == "__main__":

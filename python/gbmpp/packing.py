@@ -190,7 +190,7 @@ def pack_box(width: float, height: float, radii: np.ndarray, *, seed: int, emod:
     sim.add_wall((width, 0.0), (-1.0, 0.0))
     sim.add_wall((0.0, 0.0), (0.0, 1.0))
     sim.add_wall((0.0, height), (0.0, -1.0))
-    bar = tqdm(desc=label, unit="step", disable=not progress, leave=False)
+    bar = tqdm(desc=label, unit="step", disable=not progress, leave=False, mininterval=1.0)
     relax = _Relaxer(sim, bar)
     # 1. expansion to full size in stages (unjammed until the last ones, where the force ratio
     #    means little, so each stage gets a fixed step count)

@@ -1,0 +1,83 @@
+"""A lab test's results: summary (fixed keys, SI units), history columns, crack events; written
+as summary.json, history.csv, cracks.csv and a PNG report."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None  # JSON has no NaN: a threshold that could not be picked
+    return value
+
+
+@dataclass
+class TestResult:
+    """What a protocol returns. ``summary`` holds the documented keys; ``history`` the sampled
+    columns (one row per chunk); ``cracks`` the crack events as numpy columns."""
+
+    summary: dict[str, Any]
+    history: dict[str, np.ndarray]
+    cracks: dict[str, np.ndarray]
+    specimen: Any = None  # the Specimen it ran on
+    warnings: list[str] = field(default_factory=list)
+
+    __test__ = False  # not a pytest class
+
+    def save(self, out: str | Path, report: bool = True) -> Path:
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "summary.json").write_text(json.dumps(_jsonable(self.summary), indent=2) + "\n")
+        _write_csv(out / "history.csv", self.history)
+        _write_csv(out / "cracks.csv", self.cracks)
+        if report:
+            from gbmpp.report import plot_report
+
+            plot_report(self, out / "report.png")
+        return out
+
+
+    @classmethod
+    def load(cls, out: str | Path) -> TestResult:
+        """Read what `save` wrote (no specimen: the report's crack map has no grains then)."""
+        out = Path(out)
+        try:
+            summary = json.loads((out / "summary.json").read_text())
+            history = _read_csv(out / "history.csv")
+            cracks = _read_csv(out / "cracks.csv")
+        except FileNotFoundError as err:
+            raise ValueError(f"{out} is not a gbmpp test output: {err.filename} is "
+                             "missing") from None
+        except (json.JSONDecodeError, ValueError) as err:
+            raise ValueError(f"{out} holds a damaged result file: {err}") from None
+        return cls(summary, history, cracks)
+
+
+def _read_csv(path: Path) -> dict[str, np.ndarray]:
+    with path.open() as f:
+        names = f.readline().strip().split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    if data.size == 0:
+        return {k: np.zeros(0) for k in names}
+    if data.shape[1] != len(names):
+        raise ValueError(f"{path.name} has {data.shape[1]} columns for {len(names)} names")
+    return {k: data[:, i] for i, k in enumerate(names)}
+
+
+def _write_csv(path: Path, columns: dict[str, np.ndarray]) -> None:
+    names = list(columns)
+    data = np.column_stack([np.asarray(columns[k], dtype=float) for k in names]) if names else []
+    np.savetxt(path, data, delimiter=",", header=",".join(names), comments="", fmt="%.10g")

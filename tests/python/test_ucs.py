@@ -1,0 +1,108 @@
+"""UCS protocol plumbing on a small specimen, the summary keys, the files, the CLI."""
+
+from __future__ import annotations
+
+import json
+import warnings
+
+import numpy as np
+import pytest
+from conftest import small_rock
+
+from gbmpp import cli
+from gbmpp.protocols import ucs
+from gbmpp.protocols.platens import HISTORY_KEYS
+from gbmpp.results import TestResult
+from gbmpp.specimen import make_specimen
+
+SUMMARY_KEYS = {"test", "rock", "seed", "n_particles", "n_grains", "heterogeneity_index",
+                "mean_grain_size_m", "peak_stress_pa", "youngs_modulus_pa", "poisson_ratio",
+                "crack_initiation_pa", "crack_damage_pa", "cracks", "thresholds", "steps",
+                "wall_time_s", "gbmpp_version"}
+
+
+@pytest.fixture(scope="module")
+def result():
+    spec = make_specimen(small_rock(), width=0.02, height=0.04, seed=2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the quasi-static check is asserted below instead
+        return ucs(spec, strain_rate=2.0)
+
+
+def test_ucs_history_and_summary(result):
+    h, s = result.history, result.summary
+    assert SUMMARY_KEYS <= set(s)
+    n = len(h["step"])
+    assert all(len(h[k]) == n for k in HISTORY_KEYS) and n > 20
+    assert s["stop"] == "post_peak"
+    peak = int(s["thresholds"]["peak_index"])
+    assert s["peak_stress_pa"] == h["axial_stress"][peak] > 0
+    # loaded in compression: axial strain grows, the sides bulge out (lateral strain < 0)
+    assert np.all(np.diff(h["axial_strain"]) > 0)
+    assert h["lateral_strain"][peak] < 0
+    assert h["axial_stress"][-1] < 0.8 * s["peak_stress_pa"]
+    np.testing.assert_allclose(h["volumetric_strain"], h["axial_strain"] + h["lateral_strain"])
+    # cracks by family and mode add up, and match the crack log
+    parts = h["cracks_pb_tension"] + h["cracks_pb_shear"] + h["cracks_sj_tension"] + h[
+        "cracks_sj_shear"]
+    np.testing.assert_array_equal(parts, h["cracks"])
+    c = s["cracks"]
+    assert c["total"] == len(result.cracks["step"]) == h["cracks"][-1]
+    assert c["tensile"] + c["shear"] == c["total"] == c["intragrain"] + c["grain_boundary"]
+    # the elastic part: E from the σ–ε_a slope, of the order of the contact modulus
+    assert 10e9 < s["youngs_modulus_pa"] < 200e9 and 0.0 < s["poisson_ratio"] < 0.5
+
+
+def test_ucs_is_quasi_static(result):
+    # platen force imbalance below 1 % of the mean before peak (20–90 % of peak, 95th
+    # percentile: the samples right after a crack event spike whatever the rate)
+    imb = result.summary["platen_imbalance_before_peak"]
+    assert imb["p95"] < 0.01 and imb["median"] < imb["p95"] <= imb["max"]
+    assert not any("imbalance" in w for w in result.warnings)
+
+
+def test_files_round_trip(result, tmp_path):
+    result.save(tmp_path)
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert SUMMARY_KEYS <= set(s)
+    back = TestResult.load(tmp_path)
+    np.testing.assert_allclose(back.history["axial_stress"], result.history["axial_stress"],
+                               rtol=1e-9)
+    assert (tmp_path / "report.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_bad_protocol_input(result):
+    with pytest.raises(ValueError, match=r"strain_rate = -1 is not allowed"):
+        ucs(result.specimen, strain_rate=-1)
+    with pytest.raises(ValueError, match=r"stop_fraction = 1.5 is not allowed"):
+        ucs(result.specimen, stop_fraction=1.5)
+
+
+def test_cli_ucs_writes_every_file(tmp_path, capsys):
+    rock = tmp_path / "small.toml"
+    small_rock().save(rock)
+    out = tmp_path / "run"
+    code = cli.main(["ucs", "--rock", str(rock), "--width", "0.02", "--height", "0.04",
+                     "--seed", "2", "--strain-rate", "2", "--out", str(out), "--quiet"])
+    assert code == 0
+    for name in ("summary.json", "history.csv", "cracks.csv", "report.png"):
+        assert (out / name).stat().st_size > 0, name
+    assert SUMMARY_KEYS <= set(json.loads((out / "summary.json").read_text()))
+    assert "UCS" in capsys.readouterr().out
+    assert cli.main(["report", str(out)]) == 0
+
+
+def test_cli_bad_input_is_one_line_and_nonzero(tmp_path, capsys):
+    assert cli.main(["ucs", "--rock", "granite-x", "--quiet", "--out", str(tmp_path)]) == 1
+    err = capsys.readouterr().err
+    assert "unknown rock 'granite-x'" in err and "Traceback" not in err
+    bad = tmp_path / "bad.toml"
+    bad.write_text("name = [")
+    assert cli.main(["ucs", "--rock", str(bad), "--quiet", "--out", str(tmp_path)]) == 1
+    assert "not valid TOML" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as stop:
+        cli.main(["ucs", "--width", "-3"])
+    assert stop.value.code == 2
+    assert "must be > 0" in capsys.readouterr().err
+    assert cli.main(["report", str(tmp_path / "nothing")]) == 1
+    assert "not a gbmpp test output" in capsys.readouterr().err
