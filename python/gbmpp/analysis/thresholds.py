@@ -13,8 +13,9 @@ Every method's value is reported under its name:
 - ``ci_lsr`` — lateral strain response (Nicksiar & Martin 2012): the chord from the origin to
   the point at σcd on σ1–ε_l; CI at the largest lateral-strain departure from it.
 - ``ci_cvs`` — crack volumetric strain (Martin & Chandler 1994): ε_v,crack = ε_v − ε_v,el; CI
-  at the end of its flat portion, where it first departs from zero by more than a fraction
-  (default 2 %) of its largest departure before peak.
+  at the end of its flat portion, where it first departs from its level (the mean over 5–15 %
+  of peak, past the platens' seating transient) by more than a fraction (default 2 %) of its
+  largest departure before peak, searched from 15 % of peak.
 - ``cd_volumetric`` — σ1 at the reversal of ε_v (its maximum before peak).
 """
 
@@ -100,11 +101,16 @@ def analyse_compression(axial_strain: np.ndarray, lateral_strain: np.ndarray,
     # crack volumetric strain
     # strains count from the start of axial loading, at constant σ3: Δε_v,el = (1 − ν)Δσ1/E
     crack = (ev - ev[0]) - (1.0 - nu) * (s1 - s1[0]) / e_mod
-    pre = crack[: peak + 1]
-    depart = np.max(np.abs(pre))
-    if depart > 0:
-        out = np.flatnonzero(np.abs(pre) > cvs_fraction * depart)
-        ci_cvs = float(s1[out[0]]) if len(out) else float("nan")
+    # the flat portion's level from 5–15 % of peak (the start of loading carries the platens'
+    # seating transient), searched from 15 % of peak on
+    pre_s, pre = s1[: peak + 1], crack[: peak + 1]
+    base_band = (pre_s >= 0.05 * s1[peak]) & (pre_s <= 0.15 * s1[peak])
+    base = float(np.mean(pre[base_band])) if np.any(base_band) else 0.0
+    search = pre_s >= 0.15 * s1[peak]
+    depart = np.abs(pre - base) * search
+    if np.max(depart) > 0:
+        out = np.flatnonzero(depart > cvs_fraction * np.max(depart))
+        ci_cvs = float(s1[out[0]])
     else:
         ci_cvs = float("nan")
     return Thresholds(float(s1[peak]), peak, e_mod, nu, ci_onset, ci_frac, ci_lsr, ci_cvs, cd)
