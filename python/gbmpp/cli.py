@@ -1,4 +1,5 @@
-"""Command-line entry point ``gbmpp``: ``ucs``, ``specimen``, ``report``, ``demo``.
+"""Command-line entry point ``gbmpp``: ``ucs``, ``brazilian``, ``biaxial``, ``specimen``,
+``report``, ``demo``.
 
 Errors in arguments or rock files print one clear line and exit with status 2 (usage) or 1
 (bad value, failed run); no traceback.
@@ -41,6 +42,8 @@ def _specimen_args(p: argparse.ArgumentParser, shape: str) -> None:
     if shape == "rectangle":
         p.add_argument("--width", type=_positive, default=0.05, help="m (default 0.05)")
         p.add_argument("--height", type=_positive, default=0.10, help="m (default 0.10)")
+    else:
+        p.add_argument("--diameter", type=_positive, default=0.05, help="m (default 0.05)")
     p.add_argument("--seed", type=_seed, default=1)
     p.add_argument("--grains", choices=("voids", "laguerre"), default="voids",
                    help="grain polygons: voids of the grain packing (Potyondy) or Laguerre")
@@ -58,6 +61,15 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--strain-rate", type=_positive, default=1.0, help="1/s (default 1)")
     p.add_argument("--stop", type=_positive, default=0.8,
                    help="stop once the stress falls below this fraction of the peak")
+    p = sub.add_parser("brazilian", help="Brazilian test of a disc specimen")
+    _specimen_args(p, "disc")
+    p.add_argument("--strain-rate", type=_positive, default=1.0, help="1/s (default 1)")
+    p.add_argument("--stop", type=_positive, default=0.8)
+    p = sub.add_parser("biaxial", help="biaxial test with servo-controlled sides")
+    _specimen_args(p, "rectangle")
+    p.add_argument("--confinement", type=_positive, required=True, help="σ3 in Pa")
+    p.add_argument("--strain-rate", type=_positive, default=1.0, help="1/s (default 1)")
+    p.add_argument("--stop", type=_positive, default=0.8)
     p = sub.add_parser("specimen", help="build a specimen and write its picture and summary")
     _specimen_args(p, "rectangle")
     p = sub.add_parser("report", help="re-draw report.png from a test's output directory")
@@ -68,9 +80,10 @@ def _parser() -> argparse.ArgumentParser:
 
 def _make_specimen(args: argparse.Namespace) -> gbmpp.Specimen:
     rock = gbmpp.rocks.get(args.rock)
-    return gbmpp.make_specimen(rock, width=args.width, height=args.height, seed=args.seed,
-                               grain_method=args.grains, threads=args.threads,
-                               progress=not args.quiet)
+    shape = {"shape": "disc", "diameter": args.diameter} if hasattr(args, "diameter") else {
+        "width": args.width, "height": args.height}
+    return gbmpp.make_specimen(rock, seed=args.seed, grain_method=args.grains,
+                               threads=args.threads, progress=not args.quiet, **shape)
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -95,17 +108,28 @@ def _run(args: argparse.Namespace) -> int:
         print(f"{spec.n_particles} discs, {spec.n_grains} grains, H = "
               f"{spec.heterogeneity_index:.3f}; wrote {args.out}/specimen.png, specimen.json")
         return 0
-    from gbmpp.protocols import ucs
+    from gbmpp.protocols import biaxial, brazilian, ucs
 
+    kw = {"strain_rate": args.strain_rate, "stop_fraction": args.stop,
+          "progress": not args.quiet}
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        res = ucs(spec, strain_rate=args.strain_rate, stop_fraction=args.stop,
-                  progress=not args.quiet)
+        if args.command == "ucs":
+            res = ucs(spec, **kw)
+        elif args.command == "brazilian":
+            res = brazilian(spec, **kw)
+        else:
+            res = biaxial(spec, args.confinement, **kw)
     for w in caught:
         print(f"warning: {w.message}", file=sys.stderr)
     res.save(args.out)
     s = res.summary
-    print(f"UCS {s['peak_stress_pa'] / 1e6:.1f} MPa, E {s['youngs_modulus_pa'] / 1e9:.1f} GPa, "
+    if args.command == "brazilian":
+        print(f"BTS {s['tensile_strength_pa'] / 1e6:.2f} MPa, {s['cracks']['total']} cracks; "
+              f"wrote {args.out}/summary.json, history.csv, cracks.csv, report.png")
+        return 0
+    print(f"{args.command}: peak {s['peak_stress_pa'] / 1e6:.1f} MPa, "
+          f"E {s['youngs_modulus_pa'] / 1e9:.1f} GPa, "
           f"nu {s['poisson_ratio']:.3f}, sigma_ci {s['crack_initiation_pa'] / 1e6:.1f} MPa, "
           f"sigma_cd {s['crack_damage_pa'] / 1e6:.1f} MPa, {s['cracks']['total']} cracks; "
           f"wrote {args.out}/summary.json, history.csv, cracks.csv, report.png")

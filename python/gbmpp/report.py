@@ -37,8 +37,12 @@ def plot_report(res: TestResult, path: str | Path, dpi: int = 150) -> Path:
             a.axhline(v / 1e6, color=colour, lw=0.8, ls="--", label=f"{name} {v / 1e6:.0f} MPa")
     a.set_xlabel("strain [10⁻³]")
     a.set_ylabel("axial stress σ1 [MPa]")
-    a.set_title(f"{s['rock']} {s['test'].upper()}: σc {th['peak_stress'] / 1e6:.1f} MPa, "
-                f"E {th['E'] / 1e9:.1f} GPa, ν {th['nu']:.3f}", fontsize=9)
+    if "E" in th:
+        a.set_title(f"{s['rock']} {s['test']}: σc {th['peak_stress'] / 1e6:.1f} MPa, "
+                    f"E {th['E'] / 1e9:.1f} GPa, ν {th['nu']:.3f}", fontsize=9)
+    else:
+        a.set_title(f"{s['rock']} {s['test']}: {th['peak_stress'] / 1e6:.2f} MPa at peak",
+                    fontsize=9)
     a.legend(fontsize=7)
     a = ax[0, 1]
     a.plot(ea, ev, "g-")

@@ -88,7 +88,7 @@ def test_cli_ucs_writes_every_file(tmp_path, capsys):
     for name in ("summary.json", "history.csv", "cracks.csv", "report.png"):
         assert (out / name).stat().st_size > 0, name
     assert SUMMARY_KEYS <= set(json.loads((out / "summary.json").read_text()))
-    assert "UCS" in capsys.readouterr().out
+    assert "ucs: peak" in capsys.readouterr().out
     assert cli.main(["report", str(out)]) == 0
 
 

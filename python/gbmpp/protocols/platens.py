@@ -40,6 +40,7 @@ class Loading:
     gauge_right: np.ndarray
     gauge0: float  # m, initial x̄_right − x̄_left
     start_step: int  # engine step when loading began
+    side_walls: tuple[int, int] | None = None  # (left, right) servo walls of a biaxial test
     history: dict[str, list[float]] = field(default_factory=lambda: {k: [] for k in HISTORY_KEYS})
 
     def gap(self) -> float:
@@ -51,8 +52,12 @@ class Loading:
         f_bot, f_top = abs(f[self.bottom, 1]), abs(f[self.top, 1])
         thickness = sim._core.thickness
         axial = 0.5 * (f_bot + f_top) / (self.width0 * thickness)
-        x = np.array(sim.positions)[:, 0]
-        width = x[self.gauge_right].mean() - x[self.gauge_left].mean()
+        if self.side_walls is not None:  # biaxial: the servo walls are the specimen's sides
+            left, right = self.side_walls
+            width = sim.wall(right)["point"][0] - sim.wall(left)["point"][0]
+        else:
+            x = np.array(sim.positions)[:, 0]
+            width = x[self.gauge_right].mean() - x[self.gauge_left].mean()
         gauge0 = self.gauge0
         row = {
             "step": sim.step, "time": sim.time,
@@ -77,13 +82,25 @@ class Loading:
         return {k: np.array(v) for k, v in self.history.items()}
 
     @classmethod
-    def start(cls, sim: Simulation) -> Loading:
-        """Platens on the specimen, gauges on its sides, history empty."""
+    def start(cls, sim: Simulation, side_walls: tuple[int, int] | None = None) -> Loading:
+        """Platens on the specimen, gauges on its sides (or its side walls), history empty."""
         bottom, top, height0, width0, _ = add_platens(sim)
         left, right = side_gauges(sim)
-        x = np.array(sim.positions)[:, 0]
-        gauge0 = float(x[right].mean() - x[left].mean())
-        return cls(sim, width0, height0, bottom, top, left, right, gauge0, sim.step)
+        if side_walls is not None:
+            gauge0 = sim.wall(side_walls[1])["point"][0] - sim.wall(side_walls[0])["point"][0]
+        else:
+            x = np.array(sim.positions)[:, 0]
+            gauge0 = float(x[right].mean() - x[left].mean())
+        return cls(sim, width0, height0, bottom, top, left, right, gauge0, sim.step, side_walls)
+
+    def restart_history(self) -> None:
+        """Count strains from now (after a consolidation stage)."""
+        self.height0 = self.gap()
+        if self.side_walls is not None:
+            left, right = self.side_walls
+            self.gauge0 = (self.sim.wall(right)["point"][0] - self.sim.wall(left)["point"][0])
+        self.start_step = self.sim.step
+        self.history = {k: [] for k in HISTORY_KEYS}
 
 
 def add_platens(sim: Simulation) -> tuple[int, int, float, float, float]:

@@ -1,0 +1,69 @@
+"""Brazilian and biaxial protocols on small specimens."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+from conftest import small_rock
+
+from gbmpp.protocols import biaxial, brazilian, ucs
+from gbmpp.specimen import make_specimen
+
+SIGMA3 = 10e6
+
+
+@pytest.fixture(scope="module")
+def disc_result():
+    spec = make_specimen(small_rock(), shape="disc", diameter=0.03, seed=5)
+    return brazilian(spec, strain_rate=2.0)
+
+
+def test_brazilian_strength_is_2p_over_pi_d_t(disc_result):
+    s, h = disc_result.summary, disc_result.history
+    assert s["stop"] == "post_peak" and s["tensile_strength_pa"] > 0
+    # BTS = 2P/(πDt) with P the peak mean platen force
+    assert s["tensile_strength_pa"] == pytest.approx(
+        2 * s["peak_force_n"] / (np.pi * 0.03 * 1.0), rel=1e-12)
+    assert s["tensile_strength_pa"] == np.max(h["axial_stress"])
+    assert s["cracks"]["total"] > 0
+
+
+def test_protocols_refuse_the_wrong_shape(disc_result):
+    with pytest.raises(ValueError, match="rectangular specimen"):
+        ucs(disc_result.specimen)
+    with pytest.raises(ValueError, match="rectangular specimen"):
+        biaxial(disc_result.specimen, SIGMA3)
+
+
+@pytest.fixture(scope="module")
+def biaxial_result():
+    spec = make_specimen(small_rock(), width=0.02, height=0.04, seed=2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return biaxial(spec, SIGMA3, strain_rate=2.0)
+
+
+def test_biaxial_servo_holds_the_confinement(biaxial_result):
+    s, h = biaxial_result.summary, biaxial_result.history
+    assert s["confinement_pa"] == SIGMA3
+    assert s["confinement_error_before_peak"]["p95"] < 0.01  # the issue's 1 %
+    # consolidated to σ3 on all sides before the axial loading starts
+    assert h["axial_stress"][0] == pytest.approx(SIGMA3, rel=0.01)
+    assert h["lateral_stress"][0] == pytest.approx(SIGMA3, rel=0.01)
+    assert s["stop"] == "post_peak" and s["peak_stress_pa"] > 2 * SIGMA3
+
+
+def test_cli_brazilian(tmp_path, capsys):
+    from gbmpp import cli
+
+    rock = tmp_path / "small.toml"
+    small_rock().save(rock)
+    code = cli.main(["brazilian", "--rock", str(rock), "--diameter", "0.03", "--seed", "5",
+                     "--strain-rate", "2", "--out", str(tmp_path / "b"), "--quiet"])
+    assert code == 0 and "BTS" in capsys.readouterr().out
+    assert (tmp_path / "b" / "report.png").exists()
+    with pytest.raises(SystemExit) as stop:
+        cli.main(["biaxial", "--quiet"])  # --confinement is required
+    assert stop.value.code == 2
