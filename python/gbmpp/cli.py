@@ -36,6 +36,17 @@ def _seed(text: str) -> int:
     return value
 
 
+def _strains(text: str) -> tuple[float, ...]:
+    try:
+        values = tuple(float(v) for v in text.split(",") if v.strip())
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a comma-separated list of strains"
+                                         ) from None
+    if any(not 0 <= v < 1 for v in values):
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed: strains lie in [0, 1)")
+    return values
+
+
 def _specimen_args(p: argparse.ArgumentParser, shape: str) -> None:
     p.add_argument("--rock", default="ldb-granite",
                    help="preset name (ldb-granite) or a rock .toml file")
@@ -50,6 +61,9 @@ def _specimen_args(p: argparse.ArgumentParser, shape: str) -> None:
     p.add_argument("--threads", type=int, default=None, help="OpenMP threads (default: all)")
     p.add_argument("--out", type=Path, default=Path("out"), help="output directory")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
+    p.add_argument("--vtk-strains", type=_strains, default=(),
+                   help="axial strains for VTK snapshots, e.g. 0.001,0.002 (the end is always "
+                        "written)")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -111,7 +125,7 @@ def _run(args: argparse.Namespace) -> int:
     from gbmpp.protocols import biaxial, brazilian, ucs
 
     kw = {"strain_rate": args.strain_rate, "stop_fraction": args.stop,
-          "progress": not args.quiet}
+          "progress": not args.quiet, "snapshots": args.vtk_strains}
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         if args.command == "ucs":

@@ -1,5 +1,5 @@
 """A lab test's results: summary (fixed keys, SI units), history columns, crack events; written
-as summary.json, history.csv, cracks.csv and a PNG report."""
+as summary.json, history.csv, cracks.csv, a PNG report and VTK snapshots (vtk/)."""
 
 from __future__ import annotations
 
@@ -34,6 +34,7 @@ class TestResult:
     cracks: dict[str, np.ndarray]
     specimen: Any = None  # the Specimen it ran on
     warnings: list[str] = field(default_factory=list)
+    snapshots: list[tuple[float, dict[str, np.ndarray]]] = field(default_factory=list)
 
     __test__ = False  # not a pytest class
 
@@ -43,6 +44,17 @@ class TestResult:
         (out / "summary.json").write_text(json.dumps(_jsonable(self.summary), indent=2) + "\n")
         _write_csv(out / "history.csv", self.history)
         _write_csv(out / "cracks.csv", self.cracks)
+        if self.snapshots:
+            from gbmpp import vtk
+
+            vtk_dir = out / "vtk"
+            vtk_dir.mkdir(exist_ok=True)
+            for k, (_, snap) in enumerate(self.snapshots):
+                vtk.write_particles(vtk_dir / f"particles_{k:03d}.vtk", snap)
+                vtk.write_links(vtk_dir / f"links_{k:03d}.vtk", snap)
+            vtk.write_cracks(vtk_dir / "cracks.vtk", self.cracks)
+            (vtk_dir / "strains.txt").write_text(
+                "".join(f"{k:03d} {strain:.6e}\n" for k, (strain, _) in enumerate(self.snapshots)))
         if report:
             from gbmpp.report import plot_report
 

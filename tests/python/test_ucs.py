@@ -26,7 +26,7 @@ def result():
     spec = make_specimen(small_rock(), width=0.02, height=0.04, seed=2)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the quasi-static check is asserted below instead
-        return ucs(spec, strain_rate=2.0)
+        return ucs(spec, strain_rate=2.0, snapshots=(0.0005,))
 
 
 def test_ucs_history_and_summary(result):
@@ -69,6 +69,17 @@ def test_files_round_trip(result, tmp_path):
     np.testing.assert_allclose(back.history["axial_stress"], result.history["axial_stress"],
                                rtol=1e-9)
     assert (tmp_path / "report.png").read_bytes()[:4] == b"\x89PNG"
+    # VTK: one snapshot past 5e-4 strain and one at the end, particles and links each
+    strains = (tmp_path / "vtk" / "strains.txt").read_text().split()
+    assert len(strains) == 4 and float(strains[1]) >= 5e-4
+    text = (tmp_path / "vtk" / "particles_000.vtk").read_text().splitlines()
+    n = result.specimen.n_particles
+    assert text[0].startswith("# vtk DataFile") and f"POINTS {n} double" in text
+    links = (tmp_path / "vtk" / "links_001.vtk").read_text()
+    b, j = result.specimen.sim.bonds(), result.specimen.sim.joints()
+    assert f"LINES {len(b['tag_a']) + len(j['tag_a'])} " in links
+    cracks = (tmp_path / "vtk" / "cracks.vtk").read_text()
+    assert f"POINTS {len(result.cracks['x'])} double" in cracks
 
 
 def test_bad_protocol_input(result):

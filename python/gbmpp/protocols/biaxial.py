@@ -4,6 +4,7 @@ servo, every step in the engine), consolidation, then axial loading by the plate
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -27,8 +28,8 @@ def _side_walls(spec: Specimen) -> tuple[int, int]:
 
 def biaxial(spec: Specimen, confinement: float, *, strain_rate: float = 1.0,
             stop_fraction: float = 0.8, max_strain: float = 0.03, chunk: int = 200,
-            ramp_steps: int = 2000, servo_gain: float = 0.5, progress: bool = False
-            ) -> TestResult:
+            ramp_steps: int = 2000, servo_gain: float = 0.5, progress: bool = False,
+            snapshots: Sequence[float] = ()) -> TestResult:
     """Consolidate a rectangular specimen to σ3 = `confinement` (Pa) on all sides, then load it
     axially while the side walls keep σ3. Strains count from the end of consolidation."""
     if spec.outline.kind != "rectangle":
@@ -71,6 +72,7 @@ def biaxial(spec: Specimen, confinement: float, *, strain_rate: float = 1.0,
     load.sample(servo_sides(load))
     reason = drive(load, strain_rate=strain_rate, stop_fraction=stop_fraction,
                    max_strain=max_strain, chunk=chunk, ramp_steps=ramp_steps, progress=progress,
+                   snapshot_strains=snapshots,
                    label=f"biaxial σ3 = {confinement / 1e6:g} MPa", before_chunk=servo_sides)
     for w in (left, right):
         sim.stop_servo(w)
@@ -105,4 +107,4 @@ def biaxial(spec: Specimen, confinement: float, *, strain_rate: float = 1.0,
         "gbmpp_version": __version__, "warnings": notes,
         "specimen": {"width_m": load.width0, "height_m": load.height0},
     }
-    return TestResult(summary, h, cracks, spec, notes)
+    return TestResult(summary, h, cracks, spec, notes, load.snapshots)

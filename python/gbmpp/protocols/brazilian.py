@@ -4,6 +4,7 @@ BTS = 2P/(πDt) at the peak platen force P (ISRM 1978)."""
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -16,7 +17,7 @@ from gbmpp.specimen import Specimen
 
 def brazilian(spec: Specimen, *, strain_rate: float = 1.0, stop_fraction: float = 0.8,
               max_strain: float = 0.02, chunk: int = 200, ramp_steps: int = 2000,
-              progress: bool = False) -> TestResult:
+              progress: bool = False, snapshots: Sequence[float] = ()) -> TestResult:
     """Load a disc specimen diametrically; the history's ``axial_stress`` column is the
     Brazilian stress 2F/(πDt) of the mean platen force F, ``axial_strain`` the platen approach
     over D."""
@@ -34,6 +35,7 @@ def brazilian(spec: Specimen, *, strain_rate: float = 1.0, stop_fraction: float 
     load.sample()
     reason = drive(load, strain_rate=strain_rate, stop_fraction=stop_fraction,
                    max_strain=max_strain, chunk=chunk, ramp_steps=ramp_steps, progress=progress,
+                   snapshot_strains=snapshots,
                    label="Brazilian")
     h = load.arrays()
     peak = int(np.argmax(h["axial_stress"]))
@@ -57,4 +59,4 @@ def brazilian(spec: Specimen, *, strain_rate: float = 1.0, stop_fraction: float 
         "gbmpp_version": __version__, "warnings": [],
         "specimen": {"diameter_m": diameter},
     }
-    return TestResult(summary, h, cracks, spec, [])
+    return TestResult(summary, h, cracks, spec, [], load.snapshots)

@@ -13,13 +13,14 @@ Measurements (compression positive):
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 from tqdm import tqdm
 
 from gbmpp.simulation import Simulation
+from gbmpp.vtk import snapshot
 
 HISTORY_KEYS = ("step", "time", "axial_strain", "lateral_strain", "volumetric_strain",
                 "axial_stress", "lateral_stress", "platen_imbalance", "kinetic_energy",
@@ -41,6 +42,7 @@ class Loading:
     gauge0: float  # m, initial x̄_right − x̄_left
     start_step: int  # engine step when loading began
     side_walls: tuple[int, int] | None = None  # (left, right) servo walls of a biaxial test
+    snapshots: list[tuple[float, dict[str, np.ndarray]]] = field(default_factory=list)
     history: dict[str, list[float]] = field(default_factory=lambda: {k: [] for k in HISTORY_KEYS})
 
     def gap(self) -> float:
@@ -129,10 +131,13 @@ def side_gauges(sim: Simulation, band: float = 0.25) -> tuple[np.ndarray, np.nda
 
 def drive(load: Loading, *, strain_rate: float, stop_fraction: float, max_strain: float,
           chunk: int, ramp_steps: int, progress: bool, label: str,
-          before_chunk: Callable[[Loading], float] | None = None) -> str:
+          before_chunk: Callable[[Loading], float] | None = None,
+          snapshot_strains: Sequence[float] = ()) -> str:
     """Load until the stress falls below stop_fraction × peak after the peak, or the axial
     strain reaches max_strain. Returns why it stopped. `before_chunk` (optional) runs before
-    every chunk and returns the lateral stress to record (biaxial servo)."""
+    every chunk and returns the lateral stress to record (biaxial servo). A VTK snapshot is
+    kept at the first sample past each of `snapshot_strains`, and at the end."""
+    pending = sorted(float(e) for e in snapshot_strains)
     sim = load.sim
     speed = 0.5 * strain_rate * load.height0  # each platen
     peak = 0.0
@@ -148,6 +153,9 @@ def drive(load: Loading, *, strain_rate: float, stop_fraction: float, max_strain
             sim.run(chunk)
             bar.update(chunk)
             row = load.sample(lateral)
+            while pending and row["axial_strain"] >= pending[0]:
+                load.snapshots.append((row["axial_strain"], snapshot(sim)))
+                pending.pop(0)
             s = row["axial_stress"]
             peak = max(peak, s)
             bar.set_postfix(stress_mpa=f"{s / 1e6:.1f}", strain=f"{row['axial_strain']:.2e}")
@@ -158,6 +166,7 @@ def drive(load: Loading, *, strain_rate: float, stop_fraction: float, max_strain
                 break
     finally:
         bar.close()
+        load.snapshots.append((load.history["axial_strain"][-1], snapshot(sim)))
         sim.set_wall_velocity(load.bottom, (0.0, 0.0))
         sim.set_wall_velocity(load.top, (0.0, 0.0))
     return reason

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import time
 import warnings
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -26,7 +27,8 @@ def _validate(name: str, value: float, lo: float, hi: float) -> float:
 
 def ucs(spec: Specimen, *, strain_rate: float = 1.0, stop_fraction: float = 0.8,
         max_strain: float = 0.02, chunk: int = 200, ramp_steps: int = 2000,
-        progress: bool = False) -> TestResult:
+        progress: bool = False,
+        snapshots: Sequence[float] = ()) -> TestResult:
     """Run a UCS test on `spec` (its simulation is loaded in place). strain_rate in 1/s (each
     platen moves at ½ε̇H₀); stop when σ1 falls below stop_fraction × peak after the peak, or at
     max_strain. Returns the history, the crack log and the summary with every threshold."""
@@ -41,6 +43,7 @@ def ucs(spec: Specimen, *, strain_rate: float = 1.0, stop_fraction: float = 0.8,
     load.sample()
     reason = drive(load, strain_rate=strain_rate, stop_fraction=stop_fraction,
                    max_strain=max_strain, chunk=chunk, ramp_steps=ramp_steps, progress=progress,
+                   snapshot_strains=snapshots,
                    label="UCS")
     h = load.arrays()
     th = analyse_compression(h["axial_strain"], h["lateral_strain"], h["axial_stress"],
@@ -68,7 +71,7 @@ def ucs(spec: Specimen, *, strain_rate: float = 1.0, stop_fraction: float = 0.8,
         "specimen": {"width_m": load.width0, "height_m": load.height0},
         "interpretation": "2D (plane stress): E and ν are the specimen's in-plane moduli",
     }
-    return TestResult(summary, h, cracks, spec, notes)
+    return TestResult(summary, h, cracks, spec, notes, load.snapshots)
 
 
 def _loaded(h: dict[str, np.ndarray], peak: int) -> np.ndarray:
