@@ -1,6 +1,7 @@
 pybind11_add_module(_core MODULE
   module.cpp
   export_simulation.cpp
+  export_io.cpp
 )
 target_link_libraries(_core PRIVATE gbm_core)
 install(TARGETS _core LIBRARY DESTINATION gbmpp)

@@ -6,6 +6,7 @@
 namespace py = pybind11;
 
 void export_simulation(py::module_& m);
+void export_io(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "gbmpp engine (C++17). Use the gbmpp package, not this module, directly.";
@@ -17,4 +18,5 @@ PYBIND11_MODULE(_core, m) {
   m.attr("has_openmp") = false;
 #endif
   export_simulation(m);
+  export_io(m);
 }

@@ -6,9 +6,10 @@ add_library(gbm_core STATIC
   simulation.cpp
   simulation_bonds.cpp
   simulation_joints.cpp
+  io/hdf5_file.cpp
 )
 target_include_directories(gbm_core PUBLIC ${PROJECT_SOURCE_DIR}/cpp)
-target_link_libraries(gbm_core PUBLIC Eigen3::Eigen)
+target_link_libraries(gbm_core PUBLIC Eigen3::Eigen HDF5::HDF5)
 target_compile_features(gbm_core PUBLIC cxx_std_17)
 if(GBM_OPENMP)
   target_link_libraries(gbm_core PUBLIC OpenMP::OpenMP_CXX)

@@ -36,9 +36,9 @@ class ParallelBond:
         if deform:
             if self.pb_emod is None or self.pb_kratio is None:
                 raise ValueError("pb_emod and pb_kratio must both be given")
-            if not self.pb_emod > 0:
+            if not (math.isfinite(self.pb_emod) and self.pb_emod > 0):
                 raise ValueError(f"pb_emod = {self.pb_emod} is not allowed: it must be > 0 Pa")
-            if not self.pb_kratio > 0:
+            if not (math.isfinite(self.pb_kratio) and self.pb_kratio > 0):
                 raise ValueError(f"pb_kratio = {self.pb_kratio} is not allowed: it must be > 0")
         for name in ("pb_ten", "pb_coh", "pb_kn", "pb_ks"):
             value = getattr(self, name)

@@ -26,6 +26,20 @@ def _positive(text: str) -> float:
     return value
 
 
+def _fraction(text: str) -> float:
+    value = _positive(text)
+    if value > 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed: it must lie in (0, 1]")
+    return value
+
+
+def _threads(text: str) -> int:
+    value = _seed(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed: it must be >= 1")
+    return value
+
+
 def _seed(text: str) -> int:
     try:
         value = int(text)
@@ -58,7 +72,8 @@ def _specimen_args(p: argparse.ArgumentParser, shape: str) -> None:
     p.add_argument("--seed", type=_seed, default=1)
     p.add_argument("--grains", choices=("voids", "laguerre"), default="voids",
                    help="grain polygons: voids of the grain packing (Potyondy) or Laguerre")
-    p.add_argument("--threads", type=int, default=None, help="OpenMP threads (default: all)")
+    p.add_argument("--threads", type=_threads, default=None,
+                   help="OpenMP threads (default: all)")
     p.add_argument("--out", type=Path, default=Path("out"), help="output directory")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     p.add_argument("--vtk-strains", type=_strains, default=(),
@@ -73,17 +88,18 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("ucs", help="uniaxial compression test of a rectangular specimen")
     _specimen_args(p, "rectangle")
     p.add_argument("--strain-rate", type=_positive, default=1.0, help="1/s (default 1)")
-    p.add_argument("--stop", type=_positive, default=0.8,
+    p.add_argument("--stop", type=_fraction, default=0.8,
                    help="stop once the stress falls below this fraction of the peak")
     p = sub.add_parser("brazilian", help="Brazilian test of a disc specimen")
     _specimen_args(p, "disc")
     p.add_argument("--strain-rate", type=_positive, default=1.0, help="1/s (default 1)")
-    p.add_argument("--stop", type=_positive, default=0.8)
+    p.add_argument("--stop", type=_fraction, default=0.8)
     p = sub.add_parser("biaxial", help="biaxial test with servo-controlled sides")
     _specimen_args(p, "rectangle")
-    p.add_argument("--confinement", type=_positive, required=True, help="σ3 in Pa")
+    p.add_argument("--confinement", type=_positive, required=True,
+                   help="σ3 in Pa (e.g. 10e6 for 10 MPa)")
     p.add_argument("--strain-rate", type=_positive, default=1.0, help="1/s (default 1)")
-    p.add_argument("--stop", type=_positive, default=0.8)
+    p.add_argument("--stop", type=_fraction, default=0.8)
     p = sub.add_parser("specimen", help="build a specimen and write its picture and summary")
     _specimen_args(p, "rectangle")
     p = sub.add_parser("report", help="re-draw report.png from a test's output directory")

@@ -106,7 +106,10 @@ def _wedge_all(centres: np.ndarray, radii: np.ndarray, p0: np.ndarray, r0: np.nd
         rho += delta[:, 2]
         if np.all(np.max(np.abs(delta), axis=1) < 1e-12 * r0):
             break
-    return p, rho, ok & np.all(np.isfinite(p), axis=1) & np.isfinite(rho)
+    # converged means tangent to all three, to 1e-9 of the radius
+    d = np.linalg.norm(p[:, None, :] - centres, axis=2)
+    tangent = np.max(np.abs(d - radii - rho[:, None]), axis=1) < 1e-9 * r0
+    return p, rho, ok & tangent & np.all(np.isfinite(p), axis=1) & np.isfinite(rho)
 
 
 def _fix_floaters(sim: Simulation, floaters: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> int:

@@ -1,5 +1,6 @@
 """A lab test's results: summary (fixed keys, SI units), history columns, crack events; written
-as summary.json, history.csv, cracks.csv, a PNG report and VTK snapshots (vtk/)."""
+as summary.json, results.h5 (HDF5), history.csv, cracks.csv, a PNG report and VTK snapshots
+(vtk/)."""
 
 from __future__ import annotations
 
@@ -44,6 +45,7 @@ class TestResult:
         (out / "summary.json").write_text(json.dumps(_jsonable(self.summary), indent=2) + "\n")
         _write_csv(out / "history.csv", self.history)
         _write_csv(out / "cracks.csv", self.cracks)
+        self.write_h5(out / "results.h5")
         if self.snapshots:
             from gbmpp import vtk
 
@@ -61,6 +63,37 @@ class TestResult:
             plot_report(self, out / "report.png")
         return out
 
+
+    def write_h5(self, path: str | Path) -> Path:
+        """results.h5 through the engine's HDF5 writer: history/*, cracks/*, specimen/* and the
+        summary as a JSON string attribute; written to a temporary file, then renamed."""
+        from gbmpp import _core
+
+        data: dict[str, np.ndarray] = {}
+        data.update({f"history/{k}": np.asarray(v) for k, v in self.history.items()})
+        data.update({f"cracks/{k}": np.asarray(v) for k, v in self.cracks.items()})
+        if self.specimen is not None:
+            sim = self.specimen.sim
+            data.update({"specimen/positions": np.array(sim.positions),
+                         "specimen/radii": np.array(sim.radii),
+                         "specimen/tags": np.array(sim.tags),
+                         "specimen/grain": np.array(sim.grains),
+                         "specimen/mineral": np.array(sim.minerals)})
+        attrs = {"summary": json.dumps(_jsonable(self.summary)), "format": "gbmpp results 1"}
+        _core.h5_write(str(path), data, attrs)
+        return Path(path)
+
+    @classmethod
+    def read_h5(cls, path: str | Path) -> TestResult:
+        """Read results.h5 (a damaged or foreign file gives a ValueError naming it)."""
+        from gbmpp import _core
+
+        data, attrs = _core.h5_read(str(path))
+        if attrs.get("format") != "gbmpp results 1" or "summary" not in attrs:
+            raise ValueError(f"{path} is an HDF5 file but not gbmpp results")
+        history = {k.split("/", 1)[1]: v for k, v in data.items() if k.startswith("history/")}
+        cracks = {k.split("/", 1)[1]: v for k, v in data.items() if k.startswith("cracks/")}
+        return cls(json.loads(attrs["summary"]), history, cracks)
 
     @classmethod
     def load(cls, out: str | Path) -> TestResult:

@@ -120,6 +120,9 @@ class Rock:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "minerals", tuple(self.minerals))
+        if not isinstance(self.notes, Mapping) or not all(
+                isinstance(k, str) and isinstance(v, str) for k, v in self.notes.items()):
+            raise ValueError(f"notes = {self.notes!r} is not allowed: give a table of strings")
         if not self.minerals:
             raise ValueError("minerals is empty: a rock needs at least one mineral")
         names = [m.name for m in self.minerals]

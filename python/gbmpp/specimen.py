@@ -21,6 +21,7 @@ from gbmpp.simulation import Simulation
 
 SHAPES = ("rectangle", "disc")
 BOND_GAP = 1e-5  # × R_min: pairs closer than this get a bond or joint (PFC "bond gap")
+MAX_PARTICLES = 5e6  # beyond this the genesis runs for days: most likely a unit slip
 PARALLEL_TOLERANCE = 1e-3  # |n̂_j·û| below this: the edge is along the centre line, use û
 
 
@@ -162,6 +163,12 @@ def make_specimen(rock: Rock, *, shape: str = "rectangle", width: float = 0.05,
         outline = Outline.disc(float(diameter))
     rng = np.random.default_rng(seed)
     box_w, box_h = outline.width, outline.height
+    mean_r2 = (rock.radius_min**2 + rock.radius_min * rock.radius_max + rock.radius_max**2) / 3
+    n_expected = box_w * box_h * (1 - rock.porosity) / (np.pi * mean_r2)
+    if n_expected > MAX_PARTICLES:
+        raise ValueError(f"a {box_w} × {box_h} m specimen with radius_min = {rock.radius_min} m "
+                         f"needs {n_expected:.3g} discs: at most {MAX_PARTICLES:.0e} are allowed "
+                         "(check the units: metres)")
 
     # fine packing (the specimen's discs), then the disc cut for a Brazilian specimen
     radii = uniform_radii(box_w * box_h, rock.porosity, rock.radius_min, rock.radius_max, rng)

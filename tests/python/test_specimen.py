@@ -118,6 +118,7 @@ def test_disc_specimen_and_determinism(rock):
         ({"height": 0.005}, r"height = 0.005 m is not allowed: it must be at least 3"),
         ({"seed": -1}, r"seed = -1 is not allowed"),
         ({"grain_method": "delaunay"}, r"grain method = 'delaunay' is not allowed"),
+        ({"width": 5.0, "height": 10.0}, r"needs 4.63e\+07 discs: at most 5e\+06"),
     ],
 )
 def test_bad_specimen_input(rock, kw, match):

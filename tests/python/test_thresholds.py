@@ -64,3 +64,21 @@ def test_cvs_recovers_ci_when_nu_is_measured_in_the_elastic_range():
 def test_bad_history():
     with pytest.raises(ValueError, match="equal length"):
         analyse_compression([0, 1], [0, 1], [0, 1], [0, 1])
+
+
+def test_elastic_curve_has_no_crack_initiation():
+    s = np.linspace(0, PEAK, 1001)
+    t = analyse_compression(s / E, -NU * s / E, s, np.zeros_like(s))
+    assert np.isnan(t.ci_lsr) and np.isnan(t.ci_cvs) and np.isnan(t.ci_crack_onset)
+    assert t.E == pytest.approx(E, rel=1e-9) and t.nu == pytest.approx(NU, rel=1e-9)
+
+
+def test_biaxial_curve_uses_the_deviator():
+    # the synthetic curve shifted by σ3: thresholds move by σ3, E and ν do not change
+    ea, el, s, cracks, _ = synthetic()
+    sigma3 = 60e6
+    base = analyse_compression(ea, el, s, cracks)
+    conf = analyse_compression(ea, el, s + sigma3, cracks, confinement=sigma3)
+    assert conf.E == pytest.approx(base.E, rel=1e-9) and conf.nu == pytest.approx(base.nu)
+    for key in ("ci_crack_onset", "ci_crack_fraction", "ci_lsr", "cd_volumetric", "ci_cvs"):
+        assert getattr(conf, key) == pytest.approx(getattr(base, key) + sigma3, rel=1e-9), key

@@ -69,6 +69,21 @@ def test_files_round_trip(result, tmp_path):
     np.testing.assert_allclose(back.history["axial_stress"], result.history["axial_stress"],
                                rtol=1e-9)
     assert (tmp_path / "report.png").read_bytes()[:4] == b"\x89PNG"
+    # results.h5 through the engine's HDF5 writer, read back exactly
+    h5 = TestResult.read_h5(tmp_path / "results.h5")
+    for k, v in result.history.items():
+        np.testing.assert_array_equal(h5.history[k], v)
+    np.testing.assert_array_equal(h5.cracks["tag_a"], result.cracks["tag_a"])
+    assert h5.summary["peak_stress_pa"] == result.summary["peak_stress_pa"]
+    assert not (tmp_path / "results.h5.tmp").exists()
+    # a truncated or foreign file: a clear error, never a crash
+    damaged = tmp_path / "damaged.h5"
+    damaged.write_bytes((tmp_path / "results.h5").read_bytes()[:2000])
+    with pytest.raises(ValueError, match="damaged.h5"):
+        TestResult.read_h5(damaged)
+    (tmp_path / "text.h5").write_text("not hdf5")
+    with pytest.raises(ValueError, match="is not an HDF5 file"):
+        TestResult.read_h5(tmp_path / "text.h5")
     # VTK: one snapshot past 5e-4 strain and one at the end, particles and links each
     strains = (tmp_path / "vtk" / "strains.txt").read_text().split()
     assert len(strains) == 4 and float(strains[1]) >= 5e-4
@@ -96,7 +111,7 @@ def test_cli_ucs_writes_every_file(tmp_path, capsys):
     code = cli.main(["ucs", "--rock", str(rock), "--width", "0.02", "--height", "0.04",
                      "--seed", "2", "--strain-rate", "2", "--out", str(out), "--quiet"])
     assert code == 0
-    for name in ("summary.json", "history.csv", "cracks.csv", "report.png"):
+    for name in ("summary.json", "results.h5", "history.csv", "cracks.csv", "report.png"):
         assert (out / name).stat().st_size > 0, name
     assert SUMMARY_KEYS <= set(json.loads((out / "summary.json").read_text()))
     assert "ucs: peak" in capsys.readouterr().out

@@ -16,7 +16,11 @@ Every method's value is reported under its name:
   at the end of its flat portion, where it first departs from its level (the mean over 5–15 %
   of peak, past the platens' seating transient) by more than a fraction (default 2 %) of its
   largest departure before peak, searched from 15 % of peak.
-- ``cd_volumetric`` — σ1 at the reversal of ε_v (its maximum before peak).
+- ``cd_volumetric`` — σ1 at the reversal of ε_v (its maximum before peak; the peak itself when
+  ε_v rises to the end, as in most 2D UCS runs).
+
+LSR and CVS return NaN when the departure they look for stays below 1e-3 of the axial strain at
+peak (an elastic curve has none); the strain bands are taken on the deviator σ1 − σ3.
 """
 
 from __future__ import annotations
@@ -24,6 +28,8 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 import numpy as np
+
+NOISE_FLOOR = 1e-3  # × the axial strain at peak: smaller departures are round-off
 
 
 @dataclass(frozen=True)
@@ -90,25 +96,28 @@ def analyse_compression(axial_strain: np.ndarray, lateral_strain: np.ndarray,
     ci_onset = float(s1[onset_i]) if onset_i is not None else float("nan")
     ci_frac = float(s1[frac_i]) if frac_i is not None else float("nan")
 
+    # a departure below this strain is round-off, not cracking: no threshold then
+    floor = NOISE_FLOOR * max(abs(ea[peak] - ea[0]), 1e-300)
+
     # lateral strain response: departure from the chord origin → (ε_l(cd), σcd)
+    ci_lsr = float("nan")
     if cd_i > 0 and dev[cd_i] > 0:
-        ref = el[cd_i] * dev[: cd_i + 1] / dev[cd_i]
-        lsr_i = int(np.argmax(np.abs(ref - el[: cd_i + 1])))
-        ci_lsr = float(s1[lsr_i])
-    else:
-        ci_lsr = float("nan")
+        ref = el[0] + (el[cd_i] - el[0]) * (dev[: cd_i + 1] - dev[0]) / (dev[cd_i] - dev[0])
+        gap = np.abs(ref - el[: cd_i + 1])
+        if np.max(gap) > floor:
+            ci_lsr = float(s1[int(np.argmax(gap))])
 
     # crack volumetric strain
     # strains count from the start of axial loading, at constant σ3: Δε_v,el = (1 − ν)Δσ1/E
     crack = (ev - ev[0]) - (1.0 - nu) * (s1 - s1[0]) / e_mod
     # the flat portion's level from 5–15 % of peak (the start of loading carries the platens'
     # seating transient), searched from 15 % of peak on
-    pre_s, pre = s1[: peak + 1], crack[: peak + 1]
-    base_band = (pre_s >= 0.05 * s1[peak]) & (pre_s <= 0.15 * s1[peak])
+    pre_s, pre = dev[: peak + 1], crack[: peak + 1]  # bands on the deviator (biaxial: σ1 − σ3)
+    base_band = (pre_s >= 0.05 * dev[peak]) & (pre_s <= 0.15 * dev[peak])
     base = float(np.mean(pre[base_band])) if np.any(base_band) else 0.0
-    search = pre_s >= 0.15 * s1[peak]
+    search = pre_s >= 0.15 * dev[peak]
     depart = np.abs(pre - base) * search
-    if np.max(depart) > 0:
+    if np.max(depart) > floor:
         out = np.flatnonzero(depart > cvs_fraction * np.max(depart))
         ci_cvs = float(s1[out[0]])
     else:

@@ -11,7 +11,7 @@ import numpy as np
 from gbmpp import __version__
 from gbmpp.analysis import analyse_compression
 from gbmpp.protocols.platens import Loading, drive
-from gbmpp.protocols.ucs import _imbalance, _quasi_static, _validate
+from gbmpp.protocols.ucs import _check_steps, _imbalance, _quasi_static, _validate
 from gbmpp.results import TestResult
 from gbmpp.specimen import Specimen
 
@@ -36,7 +36,10 @@ def biaxial(spec: Specimen, confinement: float, *, strain_rate: float = 1.0,
         raise ValueError(f"a biaxial test needs a rectangular specimen, got {spec.outline.kind!r}")
     confinement = _validate("confinement", confinement, 0.0, 1e9)
     strain_rate = _validate("strain_rate", strain_rate, 0.0, 100.0)
+    _check_steps(chunk, ramp_steps)
     stop_fraction = _validate("stop_fraction", stop_fraction, 0.0, 1.0)
+    max_strain = _validate("max_strain", max_strain, 0.0, 0.5)
+    servo_gain = _validate("servo_gain", servo_gain, 0.0, 0.99)
     t0 = time.perf_counter()
     sim = spec.sim
     left, right = _side_walls(spec)
@@ -89,6 +92,8 @@ def biaxial(spec: Specimen, confinement: float, *, strain_rate: float = 1.0,
         notes.append(f"the side walls held σ3 only within {100 * held['p95']:.2f} % (95th "
                      f"percentile) before peak (target {100 * CONFINEMENT_TOLERANCE:.0f} %)")
     cracks = sim.cracks()
+    during = cracks["step"] >= load.start_step  # not the genesis' or the consolidation's
+    cracks = {k: v[during] for k, v in cracks.items()}
     fam, mode = cracks["family"], cracks["mode"]
     summary = {
         "test": "biaxial", "rock": spec.rock.name, "seed": spec.seed,

@@ -10,7 +10,7 @@ import numpy as np
 
 from gbmpp import __version__
 from gbmpp.protocols.platens import Loading, drive
-from gbmpp.protocols.ucs import _validate
+from gbmpp.protocols.ucs import _check_steps, _validate
 from gbmpp.results import TestResult
 from gbmpp.specimen import Specimen
 
@@ -24,6 +24,7 @@ def brazilian(spec: Specimen, *, strain_rate: float = 1.0, stop_fraction: float 
     if spec.outline.kind != "disc":
         raise ValueError(f"a Brazilian test needs a disc specimen, got {spec.outline.kind!r}")
     strain_rate = _validate("strain_rate", strain_rate, 0.0, 100.0)
+    _check_steps(chunk, ramp_steps)
     stop_fraction = _validate("stop_fraction", stop_fraction, 0.0, 1.0)
     max_strain = _validate("max_strain", max_strain, 0.0, 0.5)
     t0 = time.perf_counter()
@@ -40,6 +41,8 @@ def brazilian(spec: Specimen, *, strain_rate: float = 1.0, stop_fraction: float 
     h = load.arrays()
     peak = int(np.argmax(h["axial_stress"]))
     cracks = sim.cracks()
+    during = cracks["step"] >= load.start_step  # not the genesis' or the consolidation's
+    cracks = {k: v[during] for k, v in cracks.items()}
     fam, mode = cracks["family"], cracks["mode"]
     summary = {
         "test": "brazilian", "rock": spec.rock.name, "seed": spec.seed,

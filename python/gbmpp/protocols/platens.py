@@ -22,6 +22,8 @@ from tqdm import tqdm
 from gbmpp.simulation import Simulation
 from gbmpp.vtk import snapshot
 
+MIN_SAMPLES = 20  # no post-peak stop before this many samples
+
 HISTORY_KEYS = ("step", "time", "axial_strain", "lateral_strain", "volumetric_strain",
                 "axial_stress", "lateral_stress", "platen_imbalance", "kinetic_energy",
                 "cracks", "cracks_pb_tension", "cracks_pb_shear", "cracks_sj_tension",
@@ -43,6 +45,7 @@ class Loading:
     start_step: int  # engine step when loading began
     side_walls: tuple[int, int] | None = None  # (left, right) servo walls of a biaxial test
     snapshots: list[tuple[float, dict[str, np.ndarray]]] = field(default_factory=list)
+    crack_base: dict[str, int] = field(default_factory=dict)  # counts when loading began
     history: dict[str, list[float]] = field(default_factory=lambda: {k: [] for k in HISTORY_KEYS})
 
     def gap(self) -> float:
@@ -71,7 +74,7 @@ class Loading:
                                                  * np.sum(np.array(sim.velocities) ** 2, 1))),
         }
         row["volumetric_strain"] = row["axial_strain"] + row["lateral_strain"]
-        c = sim.crack_counts()
+        c = {k: v - self.crack_base.get(k, 0) for k, v in sim.crack_counts().items()}
         row.update(cracks=c["total"], cracks_pb_tension=c["parallel_bond_tension"],
                    cracks_pb_shear=c["parallel_bond_shear"],
                    cracks_sj_tension=c["smooth_joint_tension"],
@@ -102,6 +105,7 @@ class Loading:
             left, right = self.side_walls
             self.gauge0 = (self.sim.wall(right)["point"][0] - self.sim.wall(left)["point"][0])
         self.start_step = self.sim.step
+        self.crack_base = self.sim.crack_counts()  # cracks of the consolidation are not counted
         self.history = {k: [] for k in HISTORY_KEYS}
 
 
@@ -159,7 +163,8 @@ def drive(load: Loading, *, strain_rate: float, stop_fraction: float, max_strain
             s = row["axial_stress"]
             peak = max(peak, s)
             bar.set_postfix(stress_mpa=f"{s / 1e6:.1f}", strain=f"{row['axial_strain']:.2e}")
-            if peak > 0 and s < stop_fraction * peak and row["axial_strain"] > 0:
+            # after enough samples to analyse (a seating blip at the start is not a peak)
+            if len(load.history["step"]) >= MIN_SAMPLES and s < stop_fraction * peak:
                 reason = "post_peak"
                 break
             if row["axial_strain"] >= max_strain:

@@ -25,6 +25,12 @@ def _validate(name: str, value: float, lo: float, hi: float) -> float:
     return float(value)
 
 
+def _check_steps(chunk: int, ramp_steps: int) -> None:
+    for name, v, lo in (("chunk", chunk, 1), ("ramp_steps", ramp_steps, 0)):
+        if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+            raise ValueError(f"{name} = {v!r} is not allowed: it must be an integer >= {lo}")
+
+
 def ucs(spec: Specimen, *, strain_rate: float = 1.0, stop_fraction: float = 0.8,
         max_strain: float = 0.02, chunk: int = 200, ramp_steps: int = 2000,
         progress: bool = False,
@@ -35,6 +41,7 @@ def ucs(spec: Specimen, *, strain_rate: float = 1.0, stop_fraction: float = 0.8,
     if spec.outline.kind != "rectangle":
         raise ValueError(f"a UCS test needs a rectangular specimen, got {spec.outline.kind!r}")
     strain_rate = _validate("strain_rate", strain_rate, 0.0, 100.0)
+    _check_steps(chunk, ramp_steps)
     stop_fraction = _validate("stop_fraction", stop_fraction, 0.0, 1.0)
     max_strain = _validate("max_strain", max_strain, 0.0, 0.5)
     t0 = time.perf_counter()
@@ -52,6 +59,8 @@ def ucs(spec: Specimen, *, strain_rate: float = 1.0, stop_fraction: float = 0.8,
     for n in notes:
         warnings.warn(n, stacklevel=2)
     cracks = sim.cracks()
+    during = cracks["step"] >= load.start_step  # not the genesis' or the consolidation's
+    cracks = {k: v[during] for k, v in cracks.items()}
     fam, mode = cracks["family"], cracks["mode"]
     summary = {
         "test": "ucs", "rock": spec.rock.name, "seed": spec.seed,

@@ -1,0 +1,157 @@
+#include "gbm/io/hdf5_file.hpp"
+
+#include <hdf5.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "gbm/core/errors.hpp"
+
+namespace gbm::io {
+
+namespace {
+// HDF5 prints its own error stack to stderr by default; gbmpp reports errors itself.
+void silence() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+struct Handle {  // closes an hid_t with the given function at scope exit
+  hid_t id;
+  herr_t (*close)(hid_t);
+  ~Handle() {
+    if (id >= 0) close(id);
+  }
+};
+
+void check(herr_t status, const std::string& what, const std::string& path) {
+  if (status < 0) fail_input("HDF5 file ", path, ": could not ", what);
+}
+
+struct Visit {
+  FileContents* out;
+  std::string path;
+  std::string error;
+};
+
+herr_t visit_dataset(hid_t root, const char* name, const H5O_info_t* info, void* data) {
+  auto* v = static_cast<Visit*>(data);
+  if (info->type != H5O_TYPE_DATASET) return 0;
+  Handle ds{H5Dopen2(root, name, H5P_DEFAULT), H5Dclose};
+  if (ds.id < 0) {
+    v->error = std::string("cannot open dataset ") + name;
+    return -1;
+  }
+  Handle space{H5Dget_space(ds.id), H5Sclose};
+  const int rank = H5Sget_simple_extent_ndims(space.id);
+  if (rank < 1 || rank > 2) {
+    v->error = std::string("dataset ") + name + " has rank " + std::to_string(rank);
+    return -1;
+  }
+  hsize_t dims[2] = {0, 0};
+  H5Sget_simple_extent_dims(space.id, dims, nullptr);
+  Dataset d;
+  std::size_t n = 1;
+  for (int k = 0; k < rank; ++k) {
+    d.shape.push_back(static_cast<std::size_t>(dims[k]));
+    n *= static_cast<std::size_t>(dims[k]);
+  }
+  Handle type{H5Dget_type(ds.id), H5Tclose};
+  const H5T_class_t cls = H5Tget_class(type.id);
+  herr_t status;
+  if (cls == H5T_INTEGER) {
+    d.is_int = true;
+    d.i64.resize(n);
+    status = n ? H5Dread(ds.id, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, d.i64.data()) : 0;
+  } else if (cls == H5T_FLOAT) {
+    d.f64.resize(n);
+    status = n ? H5Dread(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, d.f64.data()) : 0;
+  } else {
+    v->error = std::string("dataset ") + name + " is neither integer nor float";
+    return -1;
+  }
+  if (status < 0) {
+    v->error = std::string("cannot read dataset ") + name + " (truncated or damaged?)";
+    return -1;
+  }
+  v->out->datasets[name] = std::move(d);
+  return 0;
+}
+
+herr_t visit_attribute(hid_t loc, const char* name, const H5A_info_t*, void* data) {
+  auto* v = static_cast<Visit*>(data);
+  Handle attr{H5Aopen(loc, name, H5P_DEFAULT), H5Aclose};
+  Handle type{H5Aget_type(attr.id), H5Tclose};
+  if (H5Tget_class(type.id) != H5T_STRING) return 0;
+  const std::size_t size = H5Tget_size(type.id);
+  std::string value(size, '\0');
+  Handle mem{H5Tcopy(H5T_C_S1), H5Tclose};
+  H5Tset_size(mem.id, size);
+  if (H5Aread(attr.id, mem.id, value.data()) < 0) {
+    v->error = std::string("cannot read attribute ") + name;
+    return -1;
+  }
+  while (!value.empty() && value.back() == '\0') value.pop_back();
+  v->out->attributes[name] = value;
+  return 0;
+}
+}  // namespace
+
+void write_file(const std::string& path, const FileContents& contents) {
+  silence();
+  const std::string tmp = path + ".tmp";
+  {
+    Handle file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+    if (file.id < 0) fail_input("cannot create HDF5 file ", tmp);
+    Handle lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
+    H5Pset_create_intermediate_group(lcpl.id, 1);
+    for (const auto& [name, d] : contents.datasets) {
+      if (d.shape.empty() || d.shape.size() > 2) fail_input("dataset ", name, ": rank 1 or 2");
+      hsize_t dims[2] = {d.shape[0], d.shape.size() > 1 ? d.shape[1] : 1};
+      std::size_t n = d.shape[0] * (d.shape.size() > 1 ? d.shape[1] : 1);
+      if ((d.is_int ? d.i64.size() : d.f64.size()) != n)
+        fail_input("dataset ", name, ": data size does not match its shape");
+      Handle space{H5Screate_simple(static_cast<int>(d.shape.size()), dims, nullptr), H5Sclose};
+      const hid_t ftype = d.is_int ? H5T_STD_I64LE : H5T_IEEE_F64LE;
+      Handle ds{
+          H5Dcreate2(file.id, name.c_str(), ftype, space.id, lcpl.id, H5P_DEFAULT, H5P_DEFAULT),
+          H5Dclose};
+      if (ds.id < 0) fail_input("HDF5 file ", path, ": could not create dataset ", name);
+      if (n > 0) {
+        const herr_t st =
+            d.is_int
+                ? H5Dwrite(ds.id, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, d.i64.data())
+                : H5Dwrite(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, d.f64.data());
+        check(st, "write dataset " + name, path);
+      }
+    }
+    for (const auto& [name, value] : contents.attributes) {
+      Handle type{H5Tcopy(H5T_C_S1), H5Tclose};
+      H5Tset_size(type.id, value.size() + 1);
+      Handle space{H5Screate(H5S_SCALAR), H5Sclose};
+      Handle attr{H5Acreate2(file.id, name.c_str(), type.id, space.id, H5P_DEFAULT, H5P_DEFAULT),
+                  H5Aclose};
+      check(attr.id < 0 ? -1 : H5Awrite(attr.id, type.id, value.c_str()), "write attribute " + name,
+            path);
+    }
+    check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), "flush", path);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail_input("cannot move ", tmp, " to ", path);
+}
+
+FileContents read_file(const std::string& path) {
+  silence();
+  {
+    std::ifstream probe(path);
+    if (!probe) fail_input("HDF5 file ", path, " does not exist or cannot be read");
+  }
+  if (H5Fis_hdf5(path.c_str()) <= 0) fail_input("file ", path, " is not an HDF5 file (damaged?)");
+  Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  if (file.id < 0) fail_input("HDF5 file ", path, " cannot be opened (truncated or damaged?)");
+  FileContents out;
+  Visit v{&out, path, {}};
+  if (H5Ovisit(file.id, H5_INDEX_NAME, H5_ITER_INC, visit_dataset, &v) < 0)
+    fail_input("HDF5 file ", path, ": ", v.error.empty() ? "cannot list its contents" : v.error);
+  if (H5Aiterate2(file.id, H5_INDEX_NAME, H5_ITER_INC, nullptr, visit_attribute, &v) < 0)
+    fail_input("HDF5 file ", path, ": ", v.error.empty() ? "cannot read its attributes" : v.error);
+  return out;
+}
+
+}  // namespace gbm::io

@@ -1,0 +1,34 @@
+// Plain HDF5 files through the C library: named 1-D or 2-D datasets of float64 or int64 under
+// groups ("history/axial_stress"), and string attributes on the root. Written to a temporary
+// file and renamed, so an interrupted write never damages an existing file.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace gbm::io {
+
+/// One dataset in memory: row-major data with its shape (1 or 2 dimensions).
+struct Dataset {
+  std::vector<std::size_t> shape;
+  std::vector<double> f64;        ///< used when !is_int
+  std::vector<std::int64_t> i64;  ///< used when is_int
+  bool is_int = false;
+};
+
+struct FileContents {
+  std::map<std::string, Dataset> datasets;        ///< path → data ("group/name")
+  std::map<std::string, std::string> attributes;  ///< root string attributes
+};
+
+/// Write `contents` to `path` atomically (path.tmp, then rename). Throws InputError naming the
+/// path on failure.
+void write_file(const std::string& path, const FileContents& contents);
+
+/// Read every dataset and root string attribute of `path`. Throws InputError naming the path if
+/// it is missing, not HDF5, truncated or holds a dataset of another type.
+FileContents read_file(const std::string& path);
+
+}  // namespace gbm::io
