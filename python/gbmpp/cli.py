@@ -92,7 +92,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="stop once the stress falls below this fraction of the peak")
     p = sub.add_parser("brazilian", help="Brazilian test of a disc specimen")
     _specimen_args(p, "disc")
-    p.add_argument("--strain-rate", type=_positive, default=1.0, help="1/s (default 1)")
+    p.add_argument("--strain-rate", type=_positive, default=0.5, help="1/s (default 0.5)")
     p.add_argument("--stop", type=_fraction, default=0.8)
     p = sub.add_parser("biaxial", help="biaxial test with servo-controlled sides")
     _specimen_args(p, "rectangle")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import warnings
 
 import numpy as np
@@ -17,7 +18,7 @@ SIGMA3 = 10e6
 @pytest.fixture(scope="module")
 def disc_result():
     spec = make_specimen(small_rock(), shape="disc", diameter=0.03, seed=5)
-    return brazilian(spec, strain_rate=2.0)
+    return brazilian(spec)  # 0.5 /s: the 95th-percentile imbalance is 0.7 % (1.6 % at 1 /s)
 
 
 def test_brazilian_strength_is_2p_over_pi_d_t(disc_result):
@@ -28,6 +29,7 @@ def test_brazilian_strength_is_2p_over_pi_d_t(disc_result):
         2 * s["peak_force_n"] / (np.pi * 0.03 * 1.0), rel=1e-12)
     assert s["tensile_strength_pa"] == np.max(h["axial_stress"])
     assert s["cracks"]["total"] > 0
+    assert s["platen_imbalance_before_peak"]["p95"] < 0.01
 
 
 def test_protocols_refuse_the_wrong_shape(disc_result):
@@ -53,6 +55,9 @@ def test_biaxial_servo_holds_the_confinement(biaxial_result):
     assert h["axial_stress"][0] == pytest.approx(SIGMA3, rel=0.01)
     assert h["lateral_stress"][0] == pytest.approx(SIGMA3, rel=0.01)
     assert s["stop"] == "post_peak" and s["peak_stress_pa"] > 2 * SIGMA3
+    for key in ("confinement_pa", "youngs_modulus_pa", "poisson_ratio", "crack_initiation_pa",
+                "crack_damage_pa", "heterogeneity_index", "mean_grain_size_m"):
+        assert key in s
 
 
 def test_cli_brazilian(tmp_path, capsys):
@@ -61,9 +66,13 @@ def test_cli_brazilian(tmp_path, capsys):
     rock = tmp_path / "small.toml"
     small_rock().save(rock)
     code = cli.main(["brazilian", "--rock", str(rock), "--diameter", "0.03", "--seed", "5",
-                     "--strain-rate", "2", "--out", str(tmp_path / "b"), "--quiet"])
+                     "--strain-rate", "0.5", "--out", str(tmp_path / "b"), "--quiet"])
     assert code == 0 and "BTS" in capsys.readouterr().out
     assert (tmp_path / "b" / "report.png").exists()
+    keys = set(json.loads((tmp_path / "b" / "summary.json").read_text()))
+    assert {"test", "rock", "seed", "n_particles", "n_grains", "heterogeneity_index",
+            "mean_grain_size_m", "tensile_strength_pa", "cracks", "thresholds", "steps",
+            "wall_time_s", "gbmpp_version"} <= keys
     with pytest.raises(SystemExit) as stop:
         cli.main(["biaxial", "--quiet"])  # --confinement is required
     assert stop.value.code == 2

@@ -4,18 +4,19 @@ BTS = 2P/(πDt) at the peak platen force P (ISRM 1978)."""
 from __future__ import annotations
 
 import time
+import warnings
 from collections.abc import Sequence
 
 import numpy as np
 
 from gbmpp import __version__
 from gbmpp.protocols.platens import Loading, drive
-from gbmpp.protocols.ucs import _check_steps, _validate
+from gbmpp.protocols.ucs import _check_steps, _imbalance, _quasi_static, _validate
 from gbmpp.results import TestResult
 from gbmpp.specimen import Specimen
 
 
-def brazilian(spec: Specimen, *, strain_rate: float = 1.0, stop_fraction: float = 0.8,
+def brazilian(spec: Specimen, *, strain_rate: float = 0.5, stop_fraction: float = 0.8,
               max_strain: float = 0.02, chunk: int = 200, ramp_steps: int = 2000,
               progress: bool = False, snapshots: Sequence[float] = ()) -> TestResult:
     """Load a disc specimen diametrically; the history's ``axial_stress`` column is the
@@ -40,6 +41,9 @@ def brazilian(spec: Specimen, *, strain_rate: float = 1.0, stop_fraction: float 
                    label="Brazilian")
     h = load.arrays()
     peak = int(np.argmax(h["axial_stress"]))
+    notes = _quasi_static(h, peak, spec)
+    for n in notes:
+        warnings.warn(n, stacklevel=2)
     cracks = sim.cracks()
     during = cracks["step"] >= load.start_step  # not the genesis' or the consolidation's
     cracks = {k: v[during] for k, v in cracks.items()}
@@ -59,7 +63,8 @@ def brazilian(spec: Specimen, *, strain_rate: float = 1.0, stop_fraction: float 
         "thresholds": {"peak_stress": float(h["axial_stress"][peak]), "peak_index": peak},
         "strain_rate_per_s": strain_rate, "stop": reason,
         "steps": int(sim.step - load.start_step), "wall_time_s": time.perf_counter() - t0,
-        "gbmpp_version": __version__, "warnings": [],
+        "gbmpp_version": __version__, "warnings": notes,
+        "platen_imbalance_before_peak": _imbalance(h, peak),
         "specimen": {"diameter_m": diameter},
     }
-    return TestResult(summary, h, cracks, spec, [], load.snapshots)
+    return TestResult(summary, h, cracks, spec, notes, load.snapshots)
