@@ -2,7 +2,7 @@
 
 Builds a 50 × 100 mm LdB specimen (about 10,000 discs, 1,300 grains; preset before calibration),
 loads it between frictionless platens at 1/s to 80 % post-peak, and writes out/demo/: the
-specimen picture, summary.json, history.csv, cracks.csv and report.png.
+specimen picture, summary.json, results.h5, history.csv, cracks.csv, report.png and vtk/.
 """
 
 from __future__ import annotations
@@ -52,8 +52,9 @@ def main(argv: list[str] | None = None) -> None:
           f"{c['grain_boundary']} grain boundary; {c['tensile']} tensile, {c['shear']} shear)")
     for w in caught:
         print(f"  warning: {w.message}")
-    print(f"wrote {args.out}/specimen.png, report.png, summary.json, history.csv, cracks.csv "
-          f"({t2 - t0:.0f} s in all). The preset is not calibrated yet (issue 8).")
+    print(f"wrote {args.out}/specimen.png, report.png, summary.json, results.h5, history.csv, "
+          f"cracks.csv, vtk/ ({t2 - t0:.0f} s in all). The preset is not calibrated yet "
+          "(issue 8).")
 
 
 if __name__ == "__main__":
