@@ -188,7 +188,7 @@ def pack_box(width: float, height: float, radii: np.ndarray, *, seed: int, emod:
     sim = Simulation(damping=0.7, thickness=thickness, num_threads=threads or os.cpu_count() or 1)
     sim.add_discs(pos, start * r, density)
     sim.set_linear(emod=emod, kratio=kratio, fric=0.0)
-    sim._core.track_energy = False  # not needed here: 10–25 % of the step
+    sim.track_energy = False  # not needed here: 10–25 % of the step
     sim.add_wall((0.0, 0.0), (1.0, 0.0))
     sim.add_wall((width, 0.0), (-1.0, 0.0))
     sim.add_wall((0.0, 0.0), (0.0, 1.0))

@@ -239,6 +239,16 @@ class Simulation:
         self._core.damping = float(alpha)
 
     @property
+    def track_energy(self) -> bool:
+        """Accumulate work, dissipation and strain energy every step (costs 10–25 % of a step;
+        the motion is the same either way)."""
+        return self._core.track_energy
+
+    @track_energy.setter
+    def track_energy(self, on: bool) -> None:
+        self._core.track_energy = bool(on)
+
+    @property
     def num_threads(self) -> int:
         return self._core.num_threads
 

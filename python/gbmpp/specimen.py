@@ -191,6 +191,9 @@ def make_specimen(rock: Rock, *, shape: str = "rectangle", width: float = 0.05,
     mineral = grains.mineral[owner]
 
     sim = Simulation(damping=0.7, num_threads=threads or os.cpu_count() or 1)
+    # the lab tests report no energies: skip their bookkeeping (the motion is identical, tested);
+    # set spec.sim.track_energy = True to have them
+    sim.track_energy = False
     tags = sim.add_discs(pos, rad, np.array([rock.minerals[k].density for k in mineral]))
     sim.set_linear(emod=rock.contact.emod, kratio=rock.contact.kratio, fric=rock.contact.fric)
     sim.grains[:] = owner

@@ -100,3 +100,17 @@ def test_thread_count_does_not_change_results():
     assert np.array_equal(a.positions, b.positions)
     assert np.array_equal(a.wall_forces(), b.wall_forces())
     assert a.energy() == b.energy()
+
+
+def test_energy_tracking_does_not_change_the_motion():
+    # skipping the energy bookkeeping is skipped work only: positions identical bit for bit
+    runs = []
+    for track in (True, False):
+        sim = make_box_packing(nx=12, ny=12)
+        sim.bond_contacts(gbmpp.ParallelBond(pb_kn=1e13, pb_ks=4e12, pb_ten=2e5, pb_coh=4e5),
+                          gap=1e-4)
+        sim.track_energy = track
+        sim.run(3000)
+        runs.append((np.array(sim.positions), sim.crack_counts()["total"]))
+    np.testing.assert_array_equal(runs[0][0], runs[1][0])
+    assert runs[0][1] == runs[1][1] > 0
