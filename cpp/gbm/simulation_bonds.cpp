@@ -22,24 +22,17 @@ void Simulation::add_parallel_bonds(const std::vector<Tag>& a, const std::vector
   std::vector<std::uint64_t> keys;
   keys.reserve(nb + bonds_.ta.size());
   for (std::size_t k = 0; k < nb; ++k) {
-    particles.index_of(a[k]);  // throws for a missing tag
-    particles.index_of(b[k]);
-    if (a[k] == b[k]) fail_input("bond ", k, " joins particle tag ", a[k], " to itself");
+    detail::require_link(particles, a[k], b[k], k, "bond");
     const BondParams& p = params[k];
-    const auto check = [k](const char* name, Real v) {
-      if (!(v >= 0.0) || !std::isfinite(v))
-        fail_input(name, "[", k, "] = ", v, " is not allowed: it must be finite and >= 0");
-    };
-    check("pb_kn", p.kn);
-    check("pb_ks", p.ks);
-    check("pb_ten", p.ten);
-    check("pb_coh", p.coh);
-    check("tan(pb_fa)", p.tan_fa);
-    check("pb_mcf", p.mcf);
+    detail::require_non_negative_at("pb_kn", k, p.kn);
+    detail::require_non_negative_at("pb_ks", k, p.ks);
+    detail::require_non_negative_at("pb_ten", k, p.ten);
+    detail::require_non_negative_at("pb_coh", k, p.coh);
+    detail::require_non_negative_at("tan(pb_fa)", k, p.tan_fa);
+    detail::require_non_negative_at("pb_mcf", k, p.mcf);
     if (p.mcf > 1.0)
       fail_input("pb_mcf[", k, "] = ", p.mcf, " is not allowed: it must lie in [0, 1]");
-    if (!(rmul[k] > 0.0) || !std::isfinite(rmul[k]))
-      fail_input("pb_rmul[", k, "] = ", rmul[k], " is not allowed: it must be finite and > 0");
+    detail::require_positive_at("pb_rmul", k, rmul[k]);
     keys.push_back(pair_key(a[k], b[k]));
   }
   for (Index k = 0; k < bonds_.size(); ++k)

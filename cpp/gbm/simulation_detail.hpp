@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include "gbm/core/errors.hpp"
+#include "gbm/core/state.hpp"
 #include "gbm/core/types.hpp"
 
 namespace gbm::detail {
@@ -46,6 +48,25 @@ inline void build_adjacency(Index n, const std::vector<Index>& first,
     adj[cursor[first[p]]++] = 2 * p;
     adj[cursor[second[p]]++] = 2 * p + 1;
   }
+}
+
+/// Link k (a bond or a joint, `what`) between tags a and b: both exist and differ.
+inline void require_link(const ParticleState& p, Tag a, Tag b, std::size_t k, const char* what) {
+  p.index_of(a);  // throws for a missing tag
+  p.index_of(b);
+  if (a == b) fail_input(what, " ", k, " joins particle tag ", a, " to itself");
+}
+
+/// Per-link parameter `name`[k]: finite and >= 0.
+inline void require_non_negative_at(const char* name, std::size_t k, Real v) {
+  if (!(v >= 0.0) || !std::isfinite(v))
+    fail_input(name, "[", k, "] = ", v, " is not allowed: it must be finite and >= 0");
+}
+
+/// Per-link parameter `name`[k]: finite and > 0.
+inline void require_positive_at(const char* name, std::size_t k, Real v) {
+  if (!(v > 0.0) || !std::isfinite(v))
+    fail_input(name, "[", k, "] = ", v, " is not allowed: it must be finite and > 0");
 }
 
 }  // namespace gbm::detail

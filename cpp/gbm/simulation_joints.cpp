@@ -46,23 +46,16 @@ void Simulation::add_smooth_joints(const std::vector<Tag>& a, const std::vector<
   std::vector<std::uint64_t> keys;
   keys.reserve(nj + static_cast<std::size_t>(joints_.size()));
   for (std::size_t k = 0; k < nj; ++k) {
-    particles.index_of(a[k]);  // throws for a missing tag
-    particles.index_of(b[k]);
-    if (a[k] == b[k]) fail_input("joint ", k, " joins particle tag ", a[k], " to itself");
+    detail::require_link(particles, a[k], b[k], k, "joint");
     const JointParams& p = params[k];
-    const auto check = [k](const char* name, Real v) {
-      if (!(v >= 0.0) || !std::isfinite(v))
-        fail_input(name, "[", k, "] = ", v, " is not allowed: it must be finite and >= 0");
-    };
-    check("sj_kn", p.kn);
-    check("sj_ks", p.ks);
-    check("sj_fric", p.fric);
-    check("tan(sj_da)", p.tan_da);
-    check("sj_ten", p.ten);
-    check("sj_coh", p.coh);
-    check("tan(sj_fa)", p.tan_fa);
-    if (!(rmul[k] > 0.0) || !std::isfinite(rmul[k]))
-      fail_input("sj_rmul[", k, "] = ", rmul[k], " is not allowed: it must be finite and > 0");
+    detail::require_non_negative_at("sj_kn", k, p.kn);
+    detail::require_non_negative_at("sj_ks", k, p.ks);
+    detail::require_non_negative_at("sj_fric", k, p.fric);
+    detail::require_non_negative_at("tan(sj_da)", k, p.tan_da);
+    detail::require_non_negative_at("sj_ten", k, p.ten);
+    detail::require_non_negative_at("sj_coh", k, p.coh);
+    detail::require_non_negative_at("tan(sj_fa)", k, p.tan_fa);
+    detail::require_positive_at("sj_rmul", k, rmul[k]);
     const Real len = normal[k].norm();
     if (!(len > 1e-12) || !std::isfinite(len))
       fail_input("joint normal[", k, "] = (", normal[k].x(), ", ", normal[k].y(),

@@ -8,10 +8,17 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from gbmpp import __version__
 from gbmpp.analysis import analyse_compression
+from gbmpp.protocols.checks import (
+    base_summary,
+    check_steps,
+    cracks_since,
+    imbalance,
+    quasi_static,
+    spread,
+    validate,
+)
 from gbmpp.protocols.platens import Loading, drive
-from gbmpp.protocols.ucs import _check_steps, _imbalance, _quasi_static, _validate
 from gbmpp.results import TestResult
 from gbmpp.specimen import Specimen
 
@@ -34,12 +41,12 @@ def biaxial(spec: Specimen, confinement: float, *, strain_rate: float = 1.0,
     axially while the side walls keep σ3. Strains count from the end of consolidation."""
     if spec.outline.kind != "rectangle":
         raise ValueError(f"a biaxial test needs a rectangular specimen, got {spec.outline.kind!r}")
-    confinement = _validate("confinement", confinement, 0.0, 1e9)
-    strain_rate = _validate("strain_rate", strain_rate, 0.0, 100.0)
-    _check_steps(chunk, ramp_steps)
-    stop_fraction = _validate("stop_fraction", stop_fraction, 0.0, 1.0)
-    max_strain = _validate("max_strain", max_strain, 0.0, 0.5)
-    servo_gain = _validate("servo_gain", servo_gain, 0.0, 0.99)
+    confinement = validate("confinement", confinement, 0.0, 1e9)
+    strain_rate = validate("strain_rate", strain_rate, 0.0, 100.0)
+    check_steps(chunk, ramp_steps)
+    stop_fraction = validate("stop_fraction", stop_fraction, 0.0, 1.0)
+    max_strain = validate("max_strain", max_strain, 0.0, 0.5)
+    servo_gain = validate("servo_gain", servo_gain, 0.0, 0.99)
     t0 = time.perf_counter()
     sim = spec.sim
     left, right = _side_walls(spec)
@@ -82,34 +89,21 @@ def biaxial(spec: Specimen, confinement: float, *, strain_rate: float = 1.0,
     h = load.arrays()
     th = analyse_compression(h["axial_strain"], h["lateral_strain"], h["axial_stress"],
                              h["cracks"], confinement=confinement)
-    notes = _quasi_static(h, th.peak_index, spec)
+    notes = quasi_static(h, th.peak_index, spec)
     # like the platen imbalance, single samples right after a crack event spike (measured 5 %
     # once, 0.2–0.3 % otherwise): the 95th percentile is judged, the maximum reported
     err = np.abs(h["lateral_stress"][1: th.peak_index + 1] / confinement - 1)
-    held = ({"p95": float(np.percentile(err, 95)), "median": float(np.median(err)),
-             "max": float(np.max(err))} if len(err) else None)
+    held = spread(err)
     if held is not None and held["p95"] > CONFINEMENT_TOLERANCE:
         notes.append(f"the side walls held σ3 only within {100 * held['p95']:.2f} % (95th "
                      f"percentile) before peak (target {100 * CONFINEMENT_TOLERANCE:.0f} %)")
-    cracks = sim.cracks()
-    during = cracks["step"] >= load.start_step  # not the genesis' or the consolidation's
-    cracks = {k: v[during] for k, v in cracks.items()}
-    fam, mode = cracks["family"], cracks["mode"]
-    summary = {
-        "test": "biaxial", "rock": spec.rock.name, "seed": spec.seed,
-        "n_particles": spec.n_particles, "n_grains": spec.n_grains,
-        "heterogeneity_index": spec.heterogeneity_index,
-        "mean_grain_size_m": spec.mean_grain_size, "confinement_pa": confinement,
+    cracks = cracks_since(load)
+    summary = base_summary("biaxial", spec, load, cracks, t0, strain_rate, reason, notes) | {
+        "confinement_pa": confinement,
         "peak_stress_pa": th.peak_stress, "youngs_modulus_pa": th.E, "poisson_ratio": th.nu,
         "crack_initiation_pa": th.ci_lsr, "crack_damage_pa": th.cd_volumetric,
-        "cracks": {"total": int(len(fam)), "tensile": int(np.sum(mode == 1)),
-                   "shear": int(np.sum(mode == 2)), "intragrain": int(np.sum(fam == 0)),
-                   "grain_boundary": int(np.sum(fam == 1))},
         "thresholds": th.as_dict(), "confinement_error_before_peak": held,
-        "strain_rate_per_s": strain_rate, "stop": reason,
-        "platen_imbalance_before_peak": _imbalance(h, th.peak_index),
-        "steps": int(sim.step - load.start_step), "wall_time_s": time.perf_counter() - t0,
-        "gbmpp_version": __version__, "warnings": notes,
+        "platen_imbalance_before_peak": imbalance(h, th.peak_index),
         "specimen": {"width_m": load.width0, "height_m": load.height0},
     }
     return TestResult(summary, h, cracks, spec, notes, load.snapshots)

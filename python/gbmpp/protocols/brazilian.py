@@ -9,9 +9,15 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from gbmpp import __version__
+from gbmpp.protocols.checks import (
+    base_summary,
+    check_steps,
+    cracks_since,
+    imbalance,
+    quasi_static,
+    validate,
+)
 from gbmpp.protocols.platens import Loading, drive
-from gbmpp.protocols.ucs import _check_steps, _imbalance, _quasi_static, _validate
 from gbmpp.results import TestResult
 from gbmpp.specimen import Specimen
 
@@ -24,10 +30,10 @@ def brazilian(spec: Specimen, *, strain_rate: float = 0.5, stop_fraction: float 
     over D."""
     if spec.outline.kind != "disc":
         raise ValueError(f"a Brazilian test needs a disc specimen, got {spec.outline.kind!r}")
-    strain_rate = _validate("strain_rate", strain_rate, 0.0, 100.0)
-    _check_steps(chunk, ramp_steps)
-    stop_fraction = _validate("stop_fraction", stop_fraction, 0.0, 1.0)
-    max_strain = _validate("max_strain", max_strain, 0.0, 0.5)
+    strain_rate = validate("strain_rate", strain_rate, 0.0, 100.0)
+    check_steps(chunk, ramp_steps)
+    stop_fraction = validate("stop_fraction", stop_fraction, 0.0, 1.0)
+    max_strain = validate("max_strain", max_strain, 0.0, 0.5)
     t0 = time.perf_counter()
     sim = spec.sim
     load = Loading.start(sim)
@@ -41,30 +47,17 @@ def brazilian(spec: Specimen, *, strain_rate: float = 0.5, stop_fraction: float 
                    label="Brazilian")
     h = load.arrays()
     peak = int(np.argmax(h["axial_stress"]))
-    notes = _quasi_static(h, peak, spec)
+    notes = quasi_static(h, peak, spec)
     for n in notes:
         warnings.warn(n, stacklevel=2)
-    cracks = sim.cracks()
-    during = cracks["step"] >= load.start_step  # not the genesis' or the consolidation's
-    cracks = {k: v[during] for k, v in cracks.items()}
-    fam, mode = cracks["family"], cracks["mode"]
-    summary = {
-        "test": "brazilian", "rock": spec.rock.name, "seed": spec.seed,
-        "n_particles": spec.n_particles, "n_grains": spec.n_grains,
-        "heterogeneity_index": spec.heterogeneity_index,
-        "mean_grain_size_m": spec.mean_grain_size,
+    cracks = cracks_since(load)
+    summary = base_summary("brazilian", spec, load, cracks, t0, strain_rate, reason, notes) | {
         "tensile_strength_pa": float(h["axial_stress"][peak]),
         "peak_force_n": float(h["axial_stress"][peak] * np.pi * diameter / 2
                               * sim._core.thickness),
         "peak_stress_pa": float(h["axial_stress"][peak]),
-        "cracks": {"total": int(len(fam)), "tensile": int(np.sum(mode == 1)),
-                   "shear": int(np.sum(mode == 2)), "intragrain": int(np.sum(fam == 0)),
-                   "grain_boundary": int(np.sum(fam == 1))},
         "thresholds": {"peak_stress": float(h["axial_stress"][peak]), "peak_index": peak},
-        "strain_rate_per_s": strain_rate, "stop": reason,
-        "steps": int(sim.step - load.start_step), "wall_time_s": time.perf_counter() - t0,
-        "gbmpp_version": __version__, "warnings": notes,
-        "platen_imbalance_before_peak": _imbalance(h, peak),
+        "platen_imbalance_before_peak": imbalance(h, peak),
         "specimen": {"diameter_m": diameter},
     }
     return TestResult(summary, h, cracks, spec, notes, load.snapshots)

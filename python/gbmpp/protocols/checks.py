@@ -1,0 +1,94 @@
+"""What the protocols share: argument checks, the quasi-static checks, the crack log of a test
+and the summary fields every test reports."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from gbmpp import __version__
+from gbmpp.protocols.platens import Loading
+from gbmpp.specimen import Specimen
+
+IMBALANCE_LIMIT = 0.01  # platen force imbalance before peak, fraction of the mean
+KINETIC_LIMIT = 1e-3  # kinetic energy / elastic work σε/2·V at peak
+
+
+def validate(name: str, value: float, lo: float, hi: float) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not (lo < value <= hi):
+        raise ValueError(f"{name} = {value!r} is not allowed: it must lie in ({lo}, {hi}]")
+    return float(value)
+
+
+def check_steps(chunk: int, ramp_steps: int) -> None:
+    for name, v, lo in (("chunk", chunk, 1), ("ramp_steps", ramp_steps, 0)):
+        if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+            raise ValueError(f"{name} = {v!r} is not allowed: it must be an integer >= {lo}")
+
+
+def loaded(h: dict[str, np.ndarray], peak: int) -> np.ndarray:
+    """Samples before peak between 20 % (after the ramp's transient) and 90 % of peak (before
+    the failure's own dynamics: measured 0.02 % median, 5–7 % spikes at peak at any rate)."""
+    s = h["axial_stress"]
+    idx = np.arange(len(s))
+    return (idx <= peak) & (s >= 0.2 * s[peak]) & (s <= 0.9 * s[peak])
+
+
+def imbalance(h: dict[str, np.ndarray], peak: int) -> dict[str, float] | None:
+    """Platen force imbalance over 20–90 % of peak: the 95th percentile is the quasi-static
+    measure; single samples right after a crack event spike (measured 1.4–4 % at 0.5 and 2 /s
+    alike, median 4e-5–5e-4), so the maximum is reported but not judged."""
+    sel = loaded(h, peak)
+    return spread(h["platen_imbalance"][sel])
+
+
+def spread(x: np.ndarray) -> dict[str, float] | None:
+    """95th percentile (the judged value), median and maximum; None for no samples."""
+    if len(x) == 0:
+        return None
+    return {"p95": float(np.percentile(x, 95)), "median": float(np.median(x)),
+            "max": float(np.max(x))}
+
+
+def quasi_static(h: dict[str, np.ndarray], peak: int, spec: Specimen) -> list[str]:
+    notes = []
+    imb = imbalance(h, peak)
+    if imb is not None and imb["p95"] > IMBALANCE_LIMIT:
+        notes.append(f"not quasi-static: the platen force imbalance (95th percentile before "
+                     f"peak) is {100 * imb['p95']:.2f} % of the mean (limit "
+                     f"{100 * IMBALANCE_LIMIT:.0f} %); lower the strain rate")
+    volume = spec.outline.area * spec.sim._core.thickness
+    work = 0.5 * h["axial_stress"][peak] * h["axial_strain"][peak] * volume
+    if work > 0 and h["kinetic_energy"][peak] / work > KINETIC_LIMIT:
+        notes.append(f"not quasi-static: kinetic energy at peak is "
+                     f"{h['kinetic_energy'][peak] / work:.2e} of the elastic work (limit "
+                     f"{KINETIC_LIMIT:g}); lower the strain rate")
+    return notes
+
+
+def cracks_since(load: Loading) -> dict[str, np.ndarray]:
+    """The crack log from the start of loading (not the genesis' or the consolidation's)."""
+    cracks = load.sim.cracks()
+    during = cracks["step"] >= load.start_step
+    return {k: v[during] for k, v in cracks.items()}
+
+
+def base_summary(test: str, spec: Specimen, load: Loading, cracks: dict[str, np.ndarray],
+                 t0: float, strain_rate: float, reason: str, notes: list[str]
+                 ) -> dict[str, Any]:
+    """The summary fields every test has (SI units); each protocol adds its own."""
+    fam, mode = cracks["family"], cracks["mode"]
+    return {
+        "test": test, "rock": spec.rock.name, "seed": spec.seed,
+        "n_particles": spec.n_particles, "n_grains": spec.n_grains,
+        "heterogeneity_index": spec.heterogeneity_index,
+        "mean_grain_size_m": spec.mean_grain_size,
+        "cracks": {"total": int(len(fam)), "tensile": int(np.sum(mode == 1)),
+                   "shear": int(np.sum(mode == 2)), "intragrain": int(np.sum(fam == 0)),
+                   "grain_boundary": int(np.sum(fam == 1))},
+        "strain_rate_per_s": strain_rate, "stop": reason,
+        "steps": int(load.sim.step - load.start_step), "wall_time_s": time.perf_counter() - t0,
+        "gbmpp_version": __version__, "warnings": notes,
+    }
