@@ -49,13 +49,19 @@ def bonded_scene(nx: int, ny: int, threads: int, seed: int = 134598738) -> gbmpp
     for j in range(2 * ny):
         x = (np.arange(nx) + 0.5 * (j % 2)) * a
         rows.append(np.column_stack([x, np.full(nx, j * a * np.sqrt(3) / 2)]))
-    pos = np.vstack(rows)
+    sim = bonded_discs(np.vstack(rows), a, threads, gap=1e-3 * a)
+    sim.velocities[:] = rng.normal(0.0, 1e-3, size=(sim.n_particles, 2))
+    return sim
+
+
+def bonded_discs(pos: np.ndarray, a: float, threads: int, gap: float) -> gbmpp.Simulation:
+    """The material of the bonded scenes: discs of diameter ``a`` at ``pos``, linear contacts,
+    every pair whose gap is below ``gap`` [m] bonded, bond strengths out of reach; at rest."""
     sim = gbmpp.Simulation(damping=0.7, num_threads=threads)
     sim.add_discs(pos, 0.5 * a, 2650.0)
     sim.set_linear(emod=1e9, kratio=2.5, fric=0.5)
     sim.bond_contacts(gbmpp.ParallelBond(pb_emod=1e9, pb_kratio=2.5, pb_ten=1e12, pb_coh=1e12),
-                      gap=1e-3 * a)
-    sim.velocities[:] = rng.normal(0.0, 1e-3, size=(sim.n_particles, 2))
+                      gap=gap)
     return sim
 
 

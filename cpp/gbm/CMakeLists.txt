@@ -6,6 +6,7 @@ add_library(gbm_core STATIC
   simulation.cpp
   simulation_bonds.cpp
   simulation_joints.cpp
+  simulation_state.cpp
   io/hdf5_file.cpp
 )
 target_include_directories(gbm_core PUBLIC ${PROJECT_SOURCE_DIR}/cpp)

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "gbm/bonds/bond_table.hpp"
@@ -15,6 +16,10 @@
 #include "gbm/walls/wall.hpp"
 
 namespace gbm {
+
+namespace io {
+struct FileContents;
+}
 
 /// Family 1: linear frictional contacts between discs, one row per Verlet candidate pair.
 /// Frame per contact: n̂ from particle i to particle j, t̂ = ẑ × n̂.
@@ -114,6 +119,15 @@ class Simulation {
   void add_smooth_joints(const std::vector<Tag>& a, const std::vector<Tag>& b,
                          const std::vector<JointParams>& params, const std::vector<Real>& rmul,
                          const std::vector<Vec2>& normal, const std::vector<std::uint8_t>& bonded);
+
+  /// Checkpoint: every array and counter the next step depends on, as datasets named
+  /// `prefix` + "particles/pos" and so on (scratch buffers excluded). Restoring it into any
+  /// Simulation continues bit for bit: 2N steps equal N steps, save, load, N steps.
+  void save_state(io::FileContents& out, const std::string& prefix) const;
+  /// Replace the whole state by one written by save_state. Shapes and indices are checked
+  /// first (InputError naming the dataset): a damaged checkpoint leaves this Simulation as it
+  /// was. The thread count is not part of the state (results do not depend on it).
+  void load_state(const io::FileContents& in, const std::string& prefix);
 
   /// Make the lists and forces current without stepping (for inspection).
   void refresh();

@@ -1,16 +1,22 @@
 """Command-line entry point ``gbmpp``: ``ucs``, ``brazilian``, ``biaxial``, ``specimen``,
-``report``, ``demo``.
+``resume``, ``report``, ``demo``.
 
 Errors in arguments or rock files print one clear line and exit with status 2 (usage) or 1
-(bad value, failed run); no traceback.
+(bad value, failed run); no traceback. A test checkpoints to OUT/checkpoint.h5 every
+--checkpoint-every seconds; SIGINT or SIGTERM stops it at the next chunk with a final
+checkpoint and the partial results (exit status 128 + signal), and ``gbmpp resume OUT``
+continues it to the result an uninterrupted run gives.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 import warnings
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import gbmpp
@@ -61,7 +67,7 @@ def _strains(text: str) -> tuple[float, ...]:
     return values
 
 
-def _specimen_args(p: argparse.ArgumentParser, shape: str) -> None:
+def _specimen_args(p: argparse.ArgumentParser, shape: str, test: bool = True) -> None:
     p.add_argument("--rock", default="ldb-granite",
                    help="preset name (ldb-granite) or a rock .toml file")
     if shape == "rectangle":
@@ -76,9 +82,16 @@ def _specimen_args(p: argparse.ArgumentParser, shape: str) -> None:
                    help="OpenMP threads (default: all)")
     p.add_argument("--out", type=Path, default=Path("out"), help="output directory")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
+    if not test:
+        return
+    p.add_argument("--specimen", type=Path, default=None,
+                   help="a specimen.h5 written by `gbmpp specimen` (skips the genesis; the "
+                        "rock and size options are then ignored)")
     p.add_argument("--vtk-strains", type=_strains, default=(),
                    help="axial strains for VTK snapshots, e.g. 0.001,0.002 (the end is always "
                         "written)")
+    p.add_argument("--checkpoint-every", type=_positive, default=600.0,
+                   help="seconds between checkpoints to OUT/checkpoint.h5 (default 600)")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -100,8 +113,16 @@ def _parser() -> argparse.ArgumentParser:
                    help="σ3 in Pa (e.g. 10e6 for 10 MPa)")
     p.add_argument("--strain-rate", type=_positive, default=1.0, help="1/s (default 1)")
     p.add_argument("--stop", type=_fraction, default=0.8)
-    p = sub.add_parser("specimen", help="build a specimen and write its picture and summary")
-    _specimen_args(p, "rectangle")
+    p = sub.add_parser("specimen", help="build a specimen; write specimen.h5 (for --specimen), "
+                                        "its picture and summary")
+    _specimen_args(p, "rectangle", test=False)
+    p.add_argument("--shape", choices=("rectangle", "disc"), default="rectangle")
+    p.add_argument("--diameter", type=_positive, default=0.05, help="m, disc shape (0.05)")
+    p = sub.add_parser("resume", help="continue an interrupted test from OUT/checkpoint.h5")
+    p.add_argument("dir", type=Path, help="the test's output directory")
+    p.add_argument("--threads", type=_threads, default=None, help="OpenMP threads")
+    p.add_argument("--quiet", action="store_true", help="no progress bars")
+    p.add_argument("--checkpoint-every", type=_positive, default=600.0)
     p = sub.add_parser("report", help="re-draw report.png from a test's output directory")
     p.add_argument("dir", type=Path)
     sub.add_parser("demo", help="the LdB granite UCS test (make demo)")
@@ -109,11 +130,83 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _make_specimen(args: argparse.Namespace) -> gbmpp.Specimen:
+    if getattr(args, "specimen", None) is not None:
+        from gbmpp.checkpoint import load_specimen
+
+        return load_specimen(args.specimen, threads=args.threads)
     rock = gbmpp.rocks.get(args.rock)
-    shape = {"shape": "disc", "diameter": args.diameter} if hasattr(args, "diameter") else {
+    disc = getattr(args, "shape", "disc" if hasattr(args, "diameter") else "rectangle")
+    shape = {"shape": "disc", "diameter": args.diameter} if disc == "disc" else {
         "width": args.width, "height": args.height}
     return gbmpp.make_specimen(rock, seed=args.seed, grain_method=args.grains,
                                threads=args.threads, progress=not args.quiet, **shape)
+
+
+@contextmanager
+def _stop_on_signals(request: Callable[[int], None]) -> Iterator[None]:
+    """SIGINT and SIGTERM ask the test to stop at its next chunk (a consistent state for the
+    checkpoint); a second signal stops at once."""
+    asked: list[int] = []
+
+    def handler(signum: int, _frame: object) -> None:
+        if asked:
+            raise KeyboardInterrupt
+        asked.append(signum)
+        request(signum)
+
+    old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
+def _report_line(res: object, out: Path) -> str:
+    s = res.summary
+    files = f"wrote {out}/summary.json, history.csv, cracks.csv, report.png"
+    if s["test"] == "brazilian":
+        return (f"BTS {s['tensile_strength_pa'] / 1e6:.2f} MPa, {s['cracks']['total']} cracks; "
+                f"{files}")
+
+    def mpa(key: str) -> str:
+        v = s[key]
+        return "n/a" if v is None or v != v else f"{v / 1e6:.1f} MPa"
+
+    return (f"{s['test']}: peak {mpa('peak_stress_pa')}, "
+            f"E {s['youngs_modulus_pa'] / 1e9:.1f} GPa, "
+            f"nu {s['poisson_ratio']:.3f}, sigma_ci {mpa('crack_initiation_pa')}, "
+            f"sigma_cd {mpa('crack_damage_pa')}, {s['cracks']['total']} cracks; {files}")
+
+
+def _watch(run: Callable[[object], object], out: Path, every_s: float, command: str) -> int:
+    """Run a test under checkpointing and signal handling; save its results (or, when stopped,
+    the partial ones) to `out`."""
+    from gbmpp.protocols import Control, Interrupted, partial_result
+
+    ckpt = out / "checkpoint.h5"
+    control = Control(checkpoint=ckpt, every_s=every_s)
+    with warnings.catch_warnings(record=True) as caught, _stop_on_signals(control.request_stop):
+        warnings.simplefilter("always")
+        try:
+            res = run(control)
+        except gbmpp.SimulationError as err:
+            if getattr(err, "state", None) is not None:  # keep what the run had computed
+                partial_result(err.state).save(out)
+                print(f"gbmpp {command}: partial results in {out}", file=sys.stderr)
+            raise
+        except Interrupted as stop:
+            partial_result(stop.state).save(out)
+            print(f"gbmpp {command}: stopped by signal {stop.signum}: checkpoint in {ckpt}, "
+                  f"partial results in {out}; continue with: gbmpp resume {out}",
+                  file=sys.stderr)
+            return 128 + stop.signum
+    for w in caught:
+        print(f"warning: {w.message}", file=sys.stderr)
+    res.save(out)
+    ckpt.unlink(missing_ok=True)  # the test is complete: its checkpoint is stale
+    print(_report_line(res, out))
+    return 0
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -129,41 +222,34 @@ def _run(args: argparse.Namespace) -> int:
         res = TestResult.load(args.dir)
         print(plot_report(res, args.dir / "report.png"))
         return 0
+    if args.command == "resume":
+        from gbmpp.checkpoint import read_checkpoint
+        from gbmpp.protocols import resume
+
+        state = read_checkpoint(args.dir / "checkpoint.h5", threads=args.threads)
+        return _watch(lambda c: resume(state, control=c, progress=not args.quiet), args.dir,
+                      args.checkpoint_every, "resume")
     spec = _make_specimen(args)
     args.out.mkdir(parents=True, exist_ok=True)
     if args.command == "specimen":
+        from gbmpp.checkpoint import save_specimen
+
+        save_specimen(spec, args.out / "specimen.h5")
         spec.picture(args.out / "specimen.png")
         (args.out / "specimen.json").write_text(json.dumps(spec.summary(), indent=2,
                                                            default=float) + "\n")
         print(f"{spec.n_particles} discs, {spec.n_grains} grains, H = "
-              f"{spec.heterogeneity_index:.3f}; wrote {args.out}/specimen.png, specimen.json")
+              f"{spec.heterogeneity_index:.3f}; wrote {args.out}/specimen.h5, specimen.png, "
+              "specimen.json")
         return 0
     from gbmpp.protocols import biaxial, brazilian, ucs
 
     kw = {"strain_rate": args.strain_rate, "stop_fraction": args.stop,
           "progress": not args.quiet, "snapshots": args.vtk_strains}
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        if args.command == "ucs":
-            res = ucs(spec, **kw)
-        elif args.command == "brazilian":
-            res = brazilian(spec, **kw)
-        else:
-            res = biaxial(spec, args.confinement, **kw)
-    for w in caught:
-        print(f"warning: {w.message}", file=sys.stderr)
-    res.save(args.out)
-    s = res.summary
-    if args.command == "brazilian":
-        print(f"BTS {s['tensile_strength_pa'] / 1e6:.2f} MPa, {s['cracks']['total']} cracks; "
-              f"wrote {args.out}/summary.json, history.csv, cracks.csv, report.png")
-        return 0
-    print(f"{args.command}: peak {s['peak_stress_pa'] / 1e6:.1f} MPa, "
-          f"E {s['youngs_modulus_pa'] / 1e9:.1f} GPa, "
-          f"nu {s['poisson_ratio']:.3f}, sigma_ci {s['crack_initiation_pa'] / 1e6:.1f} MPa, "
-          f"sigma_cd {s['crack_damage_pa'] / 1e6:.1f} MPa, {s['cracks']['total']} cracks; "
-          f"wrote {args.out}/summary.json, history.csv, cracks.csv, report.png")
-    return 0
+    tests = {"ucs": lambda c: ucs(spec, control=c, **kw),
+             "brazilian": lambda c: brazilian(spec, control=c, **kw),
+             "biaxial": lambda c: biaxial(spec, args.confinement, control=c, **kw)}
+    return _watch(tests[args.command], args.out, args.checkpoint_every, args.command)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -51,6 +51,10 @@ struct ParticleState {
   /// Current row of a tag, or throws InputError naming the tag.
   Index index_of(Tag t) const;
 
+  /// Resize every per-particle array to n rows (kept rows unchanged, new rows uninitialised),
+  /// retiring the old buffers if numpy views exist. For restoring a checkpoint.
+  void set_size(Index n) { resize(n); }
+
   /// True while the particle with this tag exists.
   bool contains(Tag t) const {
     return t >= 0 && t < static_cast<Tag>(rtag.size()) && rtag[static_cast<std::size_t>(t)] >= 0;

@@ -3,7 +3,6 @@ servo, every step in the engine), consolidation, then axial loading by the plate
 
 from __future__ import annotations
 
-import time
 from collections.abc import Sequence
 
 import numpy as np
@@ -11,18 +10,20 @@ import numpy as np
 from gbmpp.analysis import analyse_compression
 from gbmpp.protocols.checks import (
     base_summary,
-    check_steps,
     cracks_since,
     imbalance,
+    loading_params,
     quasi_static,
     spread,
     validate,
 )
 from gbmpp.protocols.platens import Loading, drive
+from gbmpp.protocols.state import Control, TestState
 from gbmpp.results import TestResult
 from gbmpp.specimen import Specimen
 
 CONFINEMENT_TOLERANCE = 0.01  # σ3 held within 1 % while loading
+CONSOLIDATION_CHUNKS = 400  # at most this many chunks to reach σ1 = σ3 = confinement
 
 
 def _side_walls(spec: Specimen) -> tuple[int, int]:
@@ -36,56 +37,90 @@ def _side_walls(spec: Specimen) -> tuple[int, int]:
 def biaxial(spec: Specimen, confinement: float, *, strain_rate: float = 1.0,
             stop_fraction: float = 0.8, max_strain: float = 0.03, chunk: int = 200,
             ramp_steps: int = 2000, servo_gain: float = 0.5, progress: bool = False,
-            snapshots: Sequence[float] = ()) -> TestResult:
+            snapshots: Sequence[float] = (), control: Control | None = None) -> TestResult:
     """Consolidate a rectangular specimen to σ3 = `confinement` (Pa) on all sides, then load it
-    axially while the side walls keep σ3. Strains count from the end of consolidation."""
+    axially while the side walls keep σ3. Strains count from the end of consolidation.
+    `control` (optional) checkpoints the running test and honours stop requests."""
+    state = start_biaxial(spec, confinement, strain_rate=strain_rate,
+                          stop_fraction=stop_fraction, max_strain=max_strain, chunk=chunk,
+                          ramp_steps=ramp_steps, servo_gain=servo_gain, snapshots=snapshots)
+    return advance_biaxial(state, control=control, progress=progress)
+
+
+def start_biaxial(spec: Specimen, confinement: float, *, servo_gain: float = 0.5,
+                  **params: object) -> TestState:
+    """Validate the arguments and put the four walls on the specimen."""
     if spec.outline.kind != "rectangle":
         raise ValueError(f"a biaxial test needs a rectangular specimen, got {spec.outline.kind!r}")
     confinement = validate("confinement", confinement, 0.0, 1e9)
-    strain_rate = validate("strain_rate", strain_rate, 0.0, 100.0)
-    check_steps(chunk, ramp_steps)
-    stop_fraction = validate("stop_fraction", stop_fraction, 0.0, 1.0)
-    max_strain = validate("max_strain", max_strain, 0.0, 0.5)
     servo_gain = validate("servo_gain", servo_gain, 0.0, 0.99)
-    t0 = time.perf_counter()
-    sim = spec.sim
+    p = loading_params(**params)
     left, right = _side_walls(spec)
-    load = Loading.start(sim, side_walls=(left, right))
-    thickness = sim._core.thickness
+    load = Loading.start(spec.sim, side_walls=(left, right))
     # the sides move out at about ν·ε̇·W while loading: allow the servo 4× the platens' speed
-    vmax = 2.0 * strain_rate * max(load.height0, load.width0)
+    vmax = 2.0 * p["strain_rate"] * max(load.height0, load.width0)
+    p |= {"confinement": confinement, "servo_gain": servo_gain, "servo_vmax": vmax}
+    return TestState("biaxial", p, spec, load, "consolidation", {"chunk": 0})
 
-    def servo_sides(ld: Loading) -> float:
-        height = ld.gap()
-        for w in (left, right):
-            sim.servo_wall(w, confinement * height * thickness, vmax, servo_gain)
-        f = sim.wall_forces()
-        return 0.5 * (abs(f[left, 0]) + abs(f[right, 0])) / (height * thickness)
 
-    # consolidation: the platens servo too, until σ1 and σ3 sit within 1 % of the confinement
-    width = sim.wall(right)["point"][0] - sim.wall(left)["point"][0]
-    for _ in range(400):
-        servo_sides(load)
+def _servo_sides(state: TestState, ld: Loading) -> float:
+    """Side-wall targets for the current height; returns the σ3 they measure now."""
+    sim, p = ld.sim, state.params
+    left, right = ld.side_walls
+    thickness = sim._core.thickness
+    height = ld.gap()
+    for w in (left, right):
+        sim.servo_wall(w, p["confinement"] * height * thickness, p["servo_vmax"],
+                       p["servo_gain"])
+    f = sim.wall_forces()
+    return 0.5 * (abs(f[left, 0]) + abs(f[right, 0])) / (height * thickness)
+
+
+def _consolidate(state: TestState, control: Control | None) -> None:
+    """The platens servo too, until σ1 and σ3 sit within 1 % of the confinement."""
+    load, p = state.load, state.params
+    sim = load.sim
+    left, right = load.side_walls
+    thickness = sim._core.thickness
+    confinement = p["confinement"]
+    while state.stage_data["chunk"] < CONSOLIDATION_CHUNKS:
+        if control is not None:
+            control.poll(state)
+        width = sim.wall(right)["point"][0] - sim.wall(left)["point"][0]
+        _servo_sides(state, load)
         for w in (load.bottom, load.top):
-            sim.servo_wall(w, confinement * width * thickness, vmax, servo_gain)
-        sim.run(chunk)
+            sim.servo_wall(w, confinement * width * thickness, p["servo_vmax"], p["servo_gain"])
+        sim.run(p["chunk"])
+        state.stage_data["chunk"] += 1
         f = sim.wall_forces()
         s1 = 0.5 * (abs(f[load.bottom, 1]) + abs(f[load.top, 1])) / (width * thickness)
         s3 = 0.5 * (abs(f[left, 0]) + abs(f[right, 0])) / (load.gap() * thickness)
-        width = sim.wall(right)["point"][0] - sim.wall(left)["point"][0]
         if abs(s1 / confinement - 1) < 0.01 and abs(s3 / confinement - 1) < 0.01:
             break
     for w in (load.bottom, load.top):
         sim.stop_servo(w)
-    load.width0 = width
+    load.width0 = sim.wall(right)["point"][0] - sim.wall(left)["point"][0]
     load.restart_history()
-    load.sample(servo_sides(load))
-    reason = drive(load, strain_rate=strain_rate, stop_fraction=stop_fraction,
-                   max_strain=max_strain, chunk=chunk, ramp_steps=ramp_steps, progress=progress,
-                   snapshot_strains=snapshots,
-                   label=f"biaxial σ3 = {confinement / 1e6:g} MPa", before_chunk=servo_sides)
-    for w in (left, right):
-        sim.stop_servo(w)
+    load.sample(_servo_sides(state, load))
+    state.stage = "loading"
+
+
+def advance_biaxial(state: TestState, *, control: Control | None = None,
+                    progress: bool = False) -> TestResult:
+    """Consolidate (if not done yet) and load from wherever `state` is to the end."""
+    if state.stage == "consolidation":
+        _consolidate(state, control)
+    reason = drive(state, progress=progress,
+                   label=f"biaxial σ3 = {state.params['confinement'] / 1e6:g} MPa",
+                   before_chunk=lambda ld: _servo_sides(state, ld), control=control)
+    return finish_biaxial(state, reason)
+
+
+def finish_biaxial(state: TestState, reason: str) -> TestResult:
+    spec, load = state.spec, state.load
+    confinement = state.params["confinement"]
+    for w in load.side_walls:
+        spec.sim.stop_servo(w)
     h = load.arrays()
     th = analyse_compression(h["axial_strain"], h["lateral_strain"], h["axial_stress"],
                              h["cracks"], confinement=confinement)
@@ -98,7 +133,7 @@ def biaxial(spec: Specimen, confinement: float, *, strain_rate: float = 1.0,
         notes.append(f"the side walls held σ3 only within {100 * held['p95']:.2f} % (95th "
                      f"percentile) before peak (target {100 * CONFINEMENT_TOLERANCE:.0f} %)")
     cracks = cracks_since(load)
-    summary = base_summary("biaxial", spec, load, cracks, t0, strain_rate, reason, notes) | {
+    summary = base_summary(state, cracks, reason, notes) | {
         "confinement_pa": confinement,
         "peak_stress_pa": th.peak_stress, "youngs_modulus_pa": th.E, "poisson_ratio": th.nu,
         "crack_initiation_pa": th.ci_lsr, "crack_damage_pa": th.cd_volumetric,

@@ -3,7 +3,6 @@ BTS = 2P/(πDt) at the peak platen force P (ISRM 1978)."""
 
 from __future__ import annotations
 
-import time
 import warnings
 from collections.abc import Sequence
 
@@ -11,50 +10,62 @@ import numpy as np
 
 from gbmpp.protocols.checks import (
     base_summary,
-    check_steps,
     cracks_since,
     imbalance,
+    loading_params,
     quasi_static,
-    validate,
 )
 from gbmpp.protocols.platens import Loading, drive
+from gbmpp.protocols.state import Control, TestState
 from gbmpp.results import TestResult
 from gbmpp.specimen import Specimen
 
 
 def brazilian(spec: Specimen, *, strain_rate: float = 0.5, stop_fraction: float = 0.8,
               max_strain: float = 0.02, chunk: int = 200, ramp_steps: int = 2000,
-              progress: bool = False, snapshots: Sequence[float] = ()) -> TestResult:
+              progress: bool = False, snapshots: Sequence[float] = (),
+              control: Control | None = None) -> TestResult:
     """Load a disc specimen diametrically; the history's ``axial_stress`` column is the
     Brazilian stress 2F/(πDt) of the mean platen force F, ``axial_strain`` the platen approach
-    over D."""
+    over D. `control` (optional) checkpoints the running test and honours stop requests."""
+    state = start_brazilian(spec, strain_rate=strain_rate, stop_fraction=stop_fraction,
+                            max_strain=max_strain, chunk=chunk, ramp_steps=ramp_steps,
+                            snapshots=snapshots)
+    return advance_brazilian(state, control=control, progress=progress)
+
+
+def start_brazilian(spec: Specimen, **params: object) -> TestState:
+    """Validate the arguments, put the platens on the disc and take the first sample."""
     if spec.outline.kind != "disc":
         raise ValueError(f"a Brazilian test needs a disc specimen, got {spec.outline.kind!r}")
-    strain_rate = validate("strain_rate", strain_rate, 0.0, 100.0)
-    check_steps(chunk, ramp_steps)
-    stop_fraction = validate("stop_fraction", stop_fraction, 0.0, 1.0)
-    max_strain = validate("max_strain", max_strain, 0.0, 0.5)
-    t0 = time.perf_counter()
-    sim = spec.sim
-    load = Loading.start(sim)
-    diameter = spec.outline.width
+    p = loading_params(**params)
+    load = Loading.start(spec.sim)
     # σ1 = F/(W₀t) in Loading.sample; the Brazilian stress is 2F/(πDt): rescale W₀
-    load.width0 = np.pi * diameter / 2
+    load.width0 = np.pi * spec.outline.width / 2
     load.sample()
-    reason = drive(load, strain_rate=strain_rate, stop_fraction=stop_fraction,
-                   max_strain=max_strain, chunk=chunk, ramp_steps=ramp_steps, progress=progress,
-                   snapshot_strains=snapshots,
-                   label="Brazilian")
+    return TestState("brazilian", p, spec, load)
+
+
+def advance_brazilian(state: TestState, *, control: Control | None = None,
+                      progress: bool = False) -> TestResult:
+    """Load from wherever `state` is to the end of the test."""
+    reason = drive(state, progress=progress, label="Brazilian", control=control)
+    return finish_brazilian(state, reason)
+
+
+def finish_brazilian(state: TestState, reason: str) -> TestResult:
+    spec, load = state.spec, state.load
+    diameter = spec.outline.width
     h = load.arrays()
     peak = int(np.argmax(h["axial_stress"]))
     notes = quasi_static(h, peak, spec)
     for n in notes:
-        warnings.warn(n, stacklevel=2)
+        warnings.warn(n, stacklevel=3)
     cracks = cracks_since(load)
-    summary = base_summary("brazilian", spec, load, cracks, t0, strain_rate, reason, notes) | {
+    summary = base_summary(state, cracks, reason, notes) | {
         "tensile_strength_pa": float(h["axial_stress"][peak]),
         "peak_force_n": float(h["axial_stress"][peak] * np.pi * diameter / 2
-                              * sim._core.thickness),
+                              * spec.sim._core.thickness),
         "peak_stress_pa": float(h["axial_stress"][peak]),
         "thresholds": {"peak_stress": float(h["axial_stress"][peak]), "peak_index": peak},
         "platen_imbalance_before_peak": imbalance(h, peak),

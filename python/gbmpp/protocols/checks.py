@@ -3,13 +3,14 @@ and the summary fields every test reports."""
 
 from __future__ import annotations
 
-import time
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
 from gbmpp import __version__
 from gbmpp.protocols.platens import Loading
+from gbmpp.protocols.state import TestState
 from gbmpp.specimen import Specimen
 
 IMBALANCE_LIMIT = 0.01  # platen force imbalance before peak, fraction of the mean
@@ -26,6 +27,24 @@ def check_steps(chunk: int, ramp_steps: int) -> None:
     for name, v, lo in (("chunk", chunk, 1), ("ramp_steps", ramp_steps, 0)):
         if isinstance(v, bool) or not isinstance(v, int) or v < lo:
             raise ValueError(f"{name} = {v!r} is not allowed: it must be an integer >= {lo}")
+
+
+def loading_params(*, strain_rate: float, stop_fraction: float, max_strain: float, chunk: int,
+                   ramp_steps: int, snapshots: Sequence[float]) -> dict[str, Any]:
+    """The platen-loading arguments every compression-type test takes, validated, as the JSON
+    values a checkpoint keeps."""
+    check_steps(chunk, ramp_steps)
+    try:
+        strains = [float(e) for e in snapshots]
+    except (TypeError, ValueError):
+        raise ValueError(f"snapshots = {snapshots!r} is not allowed: it must be a sequence of "
+                         "axial strains in [0, 1)") from None
+    if not all(0.0 <= e < 1.0 for e in strains):
+        raise ValueError(f"snapshots = {strains} is not allowed: strains lie in [0, 1)")
+    return {"strain_rate": validate("strain_rate", strain_rate, 0.0, 100.0),
+            "stop_fraction": validate("stop_fraction", stop_fraction, 0.0, 1.0),
+            "max_strain": validate("max_strain", max_strain, 0.0, 0.5),
+            "chunk": chunk, "ramp_steps": ramp_steps, "snapshots": strains}
 
 
 def loaded(h: dict[str, np.ndarray], peak: int) -> np.ndarray:
@@ -75,10 +94,10 @@ def cracks_since(load: Loading) -> dict[str, np.ndarray]:
     return {k: v[during] for k, v in cracks.items()}
 
 
-def base_summary(test: str, spec: Specimen, load: Loading, cracks: dict[str, np.ndarray],
-                 t0: float, strain_rate: float, reason: str, notes: list[str]
-                 ) -> dict[str, Any]:
+def base_summary(state: TestState, cracks: dict[str, np.ndarray], reason: str,
+                 notes: list[str]) -> dict[str, Any]:
     """The summary fields every test has (SI units); each protocol adds its own."""
+    spec, load, test = state.spec, state.load, state.test
     fam, mode = cracks["family"], cracks["mode"]
     return {
         "test": test, "rock": spec.rock.name, "seed": spec.seed,
@@ -88,7 +107,7 @@ def base_summary(test: str, spec: Specimen, load: Loading, cracks: dict[str, np.
         "cracks": {"total": int(len(fam)), "tensile": int(np.sum(mode == 1)),
                    "shear": int(np.sum(mode == 2)), "intragrain": int(np.sum(fam == 0)),
                    "grain_boundary": int(np.sum(fam == 1))},
-        "strain_rate_per_s": strain_rate, "stop": reason,
-        "steps": int(load.sim.step - load.start_step), "wall_time_s": time.perf_counter() - t0,
+        "strain_rate_per_s": state.params["strain_rate"], "stop": reason,
+        "steps": int(load.sim.step - load.start_step), "wall_time_s": state.wall_time(),
         "gbmpp_version": __version__, "warnings": notes,
     }

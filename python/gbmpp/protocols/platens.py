@@ -13,12 +13,14 @@ Measurements (compression positive):
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from tqdm import tqdm
 
+from gbmpp._core import SimulationError
 from gbmpp.simulation import Simulation
 from gbmpp.vtk import snapshot
 
@@ -133,22 +135,30 @@ def side_gauges(sim: Simulation, band: float = 0.25) -> tuple[np.ndarray, np.nda
     return left, right
 
 
-def drive(load: Loading, *, strain_rate: float, stop_fraction: float, max_strain: float,
-          chunk: int, ramp_steps: int, progress: bool, label: str,
+def drive(state: Any, *, progress: bool, label: str,
           before_chunk: Callable[[Loading], float] | None = None,
-          snapshot_strains: Sequence[float] = ()) -> str:
-    """Load until the stress falls below stop_fraction × peak after the peak, or the axial
-    strain reaches max_strain. Returns why it stopped. `before_chunk` (optional) runs before
-    every chunk and returns the lateral stress to record (biaxial servo). A VTK snapshot is
-    kept at the first sample past each of `snapshot_strains`, and at the end."""
-    pending = sorted(float(e) for e in snapshot_strains)
+          control: Any = None) -> str:
+    """Load `state` (a protocols.state.TestState; its params hold strain_rate, stop_fraction,
+    max_strain, chunk, ramp_steps, snapshots) until the stress falls below stop_fraction × peak
+    after the peak, or the axial strain reaches max_strain. Returns why it stopped.
+    `before_chunk` (optional) runs before every chunk and returns the lateral stress to record
+    (biaxial servo). A VTK snapshot is kept at the first sample past each snapshot strain, and
+    at the end. Everything the loop needs is read from the state, so a test resumed from a
+    checkpoint (`control` polls between chunks) continues exactly as it would have."""
+    load, p = state.load, state.params
+    chunk, ramp_steps = int(p["chunk"]), int(p["ramp_steps"])
+    stop_fraction, max_strain = float(p["stop_fraction"]), float(p["max_strain"])
+    pending = sorted(float(e) for e in p["snapshots"])[len(load.snapshots):]
     sim = load.sim
-    speed = 0.5 * strain_rate * load.height0  # each platen
-    peak = 0.0
+    speed = 0.5 * float(p["strain_rate"]) * load.height0  # each platen
+    # the first sample is the state before loading: not a peak
+    peak = max(load.history["axial_stress"][1:], default=0.0)
     bar = tqdm(desc=label, unit="step", disable=not progress, leave=False, mininterval=1.0)
     reason = "max_strain"
     try:
         while True:
+            if control is not None:
+                control.poll(state)
             done = sim.step - load.start_step
             ramp = min(1.0, (done + chunk) / ramp_steps) if ramp_steps > 0 else 1.0
             sim.set_wall_velocity(load.bottom, (0.0, speed * ramp))
@@ -169,6 +179,9 @@ def drive(load: Loading, *, strain_rate: float, stop_fraction: float, max_strain
                 break
             if row["axial_strain"] >= max_strain:
                 break
+    except SimulationError as err:
+        err.state = state  # the caller can keep the partial results
+        raise
     finally:
         bar.close()
         load.snapshots.append((load.history["axial_strain"][-1], snapshot(sim)))

@@ -1,0 +1,186 @@
+"""Checkpoint and restart (issue 7): a saved specimen reloads to the same engine state; a test
+stopped mid-run and resumed from its checkpoint ends with exactly the arrays of an
+uninterrupted run, for 1 or 2 threads; damaged files give a clear error."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+from conftest import small_rock
+
+from gbmpp import _core
+from gbmpp.checkpoint import load_specimen, read_checkpoint, save_specimen, write_checkpoint
+from gbmpp.protocols import Control, Interrupted, biaxial, resume, ucs
+from gbmpp.specimen import make_specimen
+
+FAST = {"strain_rate": 4.0, "max_strain": 0.003, "chunk": 100, "ramp_steps": 500}
+
+
+@pytest.fixture(scope="module")
+def specimen_file(tmp_path_factory):
+    spec = make_specimen(small_rock(), width=0.015, height=0.03, seed=3)
+    return save_specimen(spec, tmp_path_factory.mktemp("spec") / "specimen.h5"), spec
+
+
+def _quiet(fn, *args, **kw):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # quasi-static notes: not what is tested here
+        return fn(*args, **kw)
+
+
+def _engine_arrays(sim) -> dict[str, np.ndarray]:
+    b, j, c = sim.bonds(), sim.joints(), sim.cracks()
+    return {"pos": np.array(sim.positions), "vel": np.array(sim.velocities),
+            "spin": np.array(sim.spins), "rot": np.array(sim.rotations),
+            "force": np.array(sim.forces), "moment": np.array(sim.moments),
+            **{f"bond_{k}": np.array(v) for k, v in b.items()},
+            **{f"joint_{k}": np.array(v) for k, v in j.items()},
+            **{f"crack_{k}": np.array(v) for k, v in c.items()},
+            "walls": np.array(sim.wall_forces())}
+
+
+def _assert_same(a: dict[str, np.ndarray], b: dict[str, np.ndarray]) -> None:
+    assert a.keys() == b.keys()
+    for k in a:
+        np.testing.assert_array_equal(a[k], b[k], err_msg=k)
+
+
+def test_specimen_round_trip(specimen_file):
+    path, spec = specimen_file
+    back = load_specimen(path)
+    assert back.summary() == spec.summary()
+    assert back.n_grains == spec.n_grains and back.grains.edges.keys() == spec.grains.edges.keys()
+    for p, q in zip(back.grains.polygons, spec.grains.polygons, strict=True):
+        np.testing.assert_array_equal(p, q)
+    _assert_same(_engine_arrays(back.sim), _engine_arrays(spec.sim))
+    assert back.rock == spec.rock
+    # the same steps on both give the same state, bit for bit
+    spec2 = load_specimen(path)
+    spec2.sim.run(300)
+    back.sim.run(150)
+    mid = back.sim.step
+    write_checkpoint_state = path.with_name("mid.h5")
+    _core.checkpoint_write(str(write_checkpoint_state), back.sim._core, {}, {"format": "x"})
+    from gbmpp.simulation import Simulation
+
+    again = Simulation()
+    _core.checkpoint_read(str(write_checkpoint_state), again._core)
+    assert again.step == mid
+    again.run(150)
+    _assert_same(_engine_arrays(again), _engine_arrays(spec2.sim))
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_interrupted_ucs_resumes_to_the_same_result(specimen_file, tmp_path, threads):
+    path, _ = specimen_file
+    whole = _quiet(ucs, load_specimen(path, threads=1), **FAST)
+    ckpt = tmp_path / "checkpoint.h5"
+    control = Control(checkpoint=ckpt, every_s=1e9, every_chunks=3, stop_after_chunks=7)
+    with pytest.raises(Interrupted) as stop:
+        _quiet(ucs, load_specimen(path, threads=threads), control=control, **FAST)
+    assert stop.value.checkpoint == ckpt and control.written == 3  # chunks 3, 6 and the stop
+    state = read_checkpoint(ckpt, threads=threads)
+    assert state.test == "ucs" and len(state.load.history["step"]) == 8  # first sample + 7
+    rest = _quiet(resume, state)
+    for k in whole.history:
+        np.testing.assert_array_equal(rest.history[k], whole.history[k], err_msg=k)
+    for k in whole.cracks:
+        np.testing.assert_array_equal(rest.cracks[k], whole.cracks[k], err_msg=k)
+    assert len(whole.cracks["step"]) > 0, "the run must crack to test the crack log"
+    assert len(whole.history["step"]) > 16, "the resumed part must be longer than the first"
+    _assert_same(_engine_arrays(rest.specimen.sim), _engine_arrays(whole.specimen.sim))
+    drop = {"wall_time_s"}
+    assert ({k: v for k, v in rest.summary.items() if k not in drop}
+            == {k: v for k, v in whole.summary.items() if k not in drop})
+    assert len(rest.snapshots) == len(whole.snapshots)
+
+
+def test_biaxial_interrupted_in_consolidation_resumes(specimen_file, tmp_path):
+    path, _ = specimen_file
+    kw = FAST | {"max_strain": 0.002}
+    whole = _quiet(biaxial, load_specimen(path), 5e6, **kw)
+    ckpt = tmp_path / "checkpoint.h5"
+    with pytest.raises(Interrupted):
+        _quiet(biaxial, load_specimen(path), 5e6, control=Control(ckpt, stop_after_chunks=2),
+               **kw)
+    state = read_checkpoint(ckpt)
+    assert state.stage == "consolidation" and state.stage_data["chunk"] == 2
+    rest = _quiet(resume, state)
+    for k in whole.history:
+        np.testing.assert_array_equal(rest.history[k], whole.history[k], err_msg=k)
+
+
+def test_checkpoint_write_is_atomic_and_damage_is_reported(specimen_file, tmp_path):
+    path, _ = specimen_file
+    spec = load_specimen(path)
+    from gbmpp.protocols.ucs import start_ucs
+
+    state = start_ucs(spec, **{k: v for k, v in FAST.items()}, stop_fraction=0.8,
+                      snapshots=())
+    ckpt = write_checkpoint(tmp_path / "c.h5", state)
+    good = ckpt.read_bytes()
+    # a failed write (a dataset the engine refuses) leaves the previous file as it was
+    with pytest.raises(ValueError, match="engine/"):
+        _core.checkpoint_write(str(ckpt), spec.sim._core, {"engine/x": np.zeros(1)}, {})
+    assert ckpt.read_bytes() == good
+    assert read_checkpoint(ckpt).load.height0 == state.load.height0
+    truncated = tmp_path / "truncated.h5"
+    truncated.write_bytes(good[: len(good) // 2])
+    with pytest.raises(ValueError, match="truncated.h5"):
+        read_checkpoint(truncated)
+    garbage = tmp_path / "garbage.h5"
+    garbage.write_bytes(np.random.default_rng(0).bytes(4096))
+    with pytest.raises(ValueError, match="garbage.h5"):
+        read_checkpoint(garbage)
+    with pytest.raises(ValueError, match="expected 'gbmpp checkpoint 1'"):
+        read_checkpoint(path)  # a specimen file is not a test checkpoint
+    with pytest.raises(ValueError, match="no such file"):
+        read_checkpoint(tmp_path / "missing.h5")
+
+
+def test_cli_sigterm_then_resume_gives_the_uninterrupted_result(specimen_file, tmp_path,
+                                                                capsys):
+    import json
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from gbmpp import cli
+
+    spec_path, _ = specimen_file
+    args = ["--specimen", str(spec_path), "--quiet", "--strain-rate", "1", "--threads", "1"]
+    whole = tmp_path / "whole"
+    assert cli.main(["ucs", *args, "--out", str(whole)]) == 0
+    assert not (whole / "checkpoint.h5").exists()  # a finished test leaves no checkpoint
+
+    cut = tmp_path / "cut"
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    proc = subprocess.Popen([sys.executable, "-m", "gbmpp.cli", "ucs", *args, "--out", str(cut),
+                             "--checkpoint-every", "0.2"], env=env, stderr=subprocess.PIPE,
+                            text=True)
+    deadline = time.monotonic() + 120
+    while not (cut / "checkpoint.h5").exists() and proc.poll() is None:
+        assert time.monotonic() < deadline, "no checkpoint appeared"
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 128 + signal.SIGTERM, err
+    assert "gbmpp resume" in err and "Traceback" not in err
+    partial = json.loads((cut / "summary.json").read_text())
+    assert partial["stop"] == "interrupted"
+
+    assert cli.main(["resume", str(cut), "--quiet", "--threads", "2"]) == 0
+    assert "ucs: peak" in capsys.readouterr().out
+    a = json.loads((whole / "summary.json").read_text())
+    b = json.loads((cut / "summary.json").read_text())
+    a.pop("wall_time_s"), b.pop("wall_time_s")
+    assert a == b
+    assert (whole / "history.csv").read_text() == (cut / "history.csv").read_text()
+    assert (whole / "cracks.csv").read_text() == (cut / "cracks.csv").read_text()
+    assert not (cut / "checkpoint.h5").exists()
+    assert cli.main(["resume", str(cut)]) == 1  # nothing left to resume: one clear line
+    assert "no such file" in capsys.readouterr().err
