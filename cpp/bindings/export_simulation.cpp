@@ -269,10 +269,13 @@ void export_simulation(py::module_& m) {
 
   c.def("run", &Simulation::run, py::arg("n_steps"), py::call_guard<py::gil_scoped_release>());
   c.def("refresh", &Simulation::refresh);
+  c.def("sort_spatially", &Simulation::sort_spatially);
   c.def("invalidate_forces", &Simulation::invalidate_forces);
   c.def_property_readonly("step", &Simulation::step);
   c.def_property_readonly("time", &Simulation::time);
   c.def_property_readonly("n_rebuilds", &Simulation::n_rebuilds);
+  c.def_property_readonly("timestep_exceedances", &Simulation::timestep_exceedances);
+  c.def_property_readonly("max_timestep_ratio", &Simulation::max_timestep_ratio);
   c.def_property_readonly("n_particles", [](const Simulation& s) { return s.particles.size(); });
 
   c.def("energy", [](const Simulation& s) {
@@ -360,6 +363,12 @@ void export_simulation(py::module_& m) {
         return view(self, s.particles.mass.data(), {n_of(s)}, w);
       },
       false, "(N,) kg, masses (read-only view)");
+  def_view(
+      c, "densities",
+      [n_of](py::handle self, Simulation& s, bool w) {
+        return view(self, s.particles.density.data(), {n_of(s)}, w);
+      },
+      false, "(N,) kg/m^3, densities (read-only view; use set_density)");
   def_view(
       c, "inertias",
       [n_of](py::handle self, Simulation& s, bool w) {

@@ -223,6 +223,41 @@ void Simulation::prepare() {
 
 void Simulation::refresh() { prepare(); }
 
+namespace {
+// Spread the low 32 bits of v to the even bits of a 64-bit word (Morton interleave).
+inline std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0xffffffffULL;
+  v = (v | (v << 16)) & 0x0000ffff0000ffffULL;
+  v = (v | (v << 8)) & 0x00ff00ff00ff00ffULL;
+  v = (v | (v << 4)) & 0x0f0f0f0f0f0f0f0fULL;
+  v = (v | (v << 2)) & 0x3333333333333333ULL;
+  v = (v | (v << 1)) & 0x5555555555555555ULL;
+  return v;
+}
+}  // namespace
+
+void Simulation::sort_spatially() {
+  ParticleState& P = particles;
+  const Index n = P.size();
+  if (n < 2) return;
+  const Real x0 = P.pos.col(0).minCoeff(), y0 = P.pos.col(1).minCoeff();
+  const Real extent = std::max(P.pos.col(0).maxCoeff() - x0, P.pos.col(1).maxCoeff() - y0);
+  // cells of one largest diameter, but never more than 2^31 per side
+  const Real cell = std::max(2.0 * P.radius.maxCoeff(), extent / 2147483647.0);
+  std::vector<std::pair<std::uint64_t, Tag>> code(static_cast<std::size_t>(n));
+  for (Index r = 0; r < n; ++r) {
+    const auto ix = static_cast<std::uint64_t>((P.pos(r, 0) - x0) / cell);
+    const auto iy = static_cast<std::uint64_t>((P.pos(r, 1) - y0) / cell);
+    code[r] = {spread_bits(ix) | (spread_bits(iy) << 1), P.tag[r]};
+  }
+  std::vector<Index> order(static_cast<std::size_t>(n));
+  for (Index r = 0; r < n; ++r) order[r] = r;
+  // ties (same cell) in tag order: the result depends on positions and tags only
+  std::sort(order.begin(), order.end(), [&code](Index a, Index b) { return code[a] < code[b]; });
+  P.permute(order);
+  invalidate_lists();  // contacts are rebuilt from tags, with their shear history
+}
+
 void Simulation::rebuild() {
   ParticleState& P = particles;
   const Index n = P.size();

@@ -114,3 +114,40 @@ def test_energy_tracking_does_not_change_the_motion():
         runs.append((np.array(sim.positions), sim.crack_counts()["total"]))
     np.testing.assert_array_equal(runs[0][0], runs[1][0])
     assert runs[0][1] == runs[1][1] > 0
+
+
+def test_spatial_sort_keeps_every_tag_and_its_forces():
+    ref = make_box_packing(nx=30, ny=30, seed=7)
+    order = np.random.default_rng(0).permutation(ref.n_particles)  # a random packing's rows
+    sim = gbmpp.Simulation(damping=0.7)
+    sim.add_discs(np.array(ref.positions)[order], np.array(ref.radii)[order], 2650.0)
+    sim.set_linear(emod=1e8, kratio=2.5, fric=0.5)
+    for k in range(4):
+        w = ref.wall(k)
+        sim.add_wall(w["point"], w["normal"], velocity=w["velocity"])
+    sim.bond_contacts(gbmpp.ParallelBond(pb_kn=1e13, pb_ks=4e12, pb_ten=1e12, pb_coh=1e12),
+                      gap=1e-4)
+    sim.run(2000)  # loaded contacts with shear history, bonds carrying force
+    tags = np.array(sim.tags)
+    force = dict(zip(tags, map(tuple, np.array(sim.forces)), strict=True))
+    pos = dict(zip(tags, map(tuple, np.array(sim.positions)), strict=True))
+    n_bonds = len(sim.bonds()["tag_a"])
+    x = np.array(sim.positions)
+    diameter = 2 * float(np.max(sim.radii))
+
+    def local(xy):  # share of consecutive rows within two diameters of each other
+        return np.mean(np.linalg.norm(np.diff(xy, axis=0), axis=1) < 2 * diameter)
+
+    assert local(x) < 0.05
+    sim.sort_spatially()
+    sim._core.refresh()
+    tags2 = np.array(sim.tags)
+    assert sorted(tags2) == sorted(tags)
+    for t, p, f in zip(tags2, np.array(sim.positions), np.array(sim.forces), strict=True):
+        assert tuple(p) == pos[t]  # positions move with their tags, exactly
+        # the same contacts and bonds act, summed in another order: equal to round-off
+        np.testing.assert_allclose(f, force[t], rtol=1e-9, atol=1e-9 * np.abs(f).max())
+    assert len(sim.bonds()["tag_a"]) == n_bonds
+    assert local(np.array(sim.positions)) > 0.8  # neighbours in memory are neighbours in space
+    sim.run(100)
+    assert np.all(np.isfinite(sim.positions))

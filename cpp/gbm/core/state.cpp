@@ -113,6 +113,32 @@ void ParticleState::remove(const std::vector<std::uint8_t>& remove_flag) {
   resize(w);
 }
 
+void ParticleState::permute(const std::vector<Index>& order) {
+  const Index n = size();
+  if (static_cast<Index>(order.size()) != n)
+    fail_input("permutation has length ", order.size(), ", expected ", n);
+  // in place through a copy: the buffers (and any numpy views of them) stay where they are
+  const auto gather = [&order, n](auto& a) {
+    auto old = a;
+    for (Index r = 0; r < n; ++r) a.row(r) = old.row(order[r]);
+  };
+  gather(pos);
+  gather(vel);
+  gather(force);
+  gather(rot);
+  gather(spin);
+  gather(moment);
+  gather(radius);
+  gather(density);
+  gather(mass);
+  gather(inertia);
+  gather(tag);
+  gather(grain);
+  gather(mineral);
+  gather(fixity);
+  for (Index r = 0; r < n; ++r) rtag[tag[r]] = r;
+}
+
 Index ParticleState::index_of(Tag t) const {
   if (t < 0 || t >= static_cast<Tag>(rtag.size()) || rtag[t] < 0)
     fail_input("tag ", t, " does not name a particle (valid tags are 0..", next_tag - 1,

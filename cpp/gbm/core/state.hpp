@@ -45,6 +45,10 @@ struct ParticleState {
   /// Remove the rows whose flag is non-zero; rtag of the removed tags becomes −1.
   void remove(const std::vector<std::uint8_t>& remove_flag);
 
+  /// Reorder the rows: new row r holds what row order[r] held (order must be a permutation;
+  /// checked by the caller). Tags move with their rows; rtag is updated.
+  void permute(const std::vector<Index>& order);
+
   /// Recompute mass and inertia of every disc (after radius, density or thickness changed).
   void update_mass(Real thickness);
 
