@@ -117,7 +117,10 @@ void export_simulation(py::module_& m) {
           if (!(r.at(k) > 0.0) || !std::isfinite(r.at(k)))
             gbm::fail_input("radius[", k, "] = ", r.at(k),
                             " is not allowed: it must be finite and > 0");
-        for (py::ssize_t k = 0; k < r.shape(0); ++k) s.particles.radius[k] = r.at(k);
+        gbm::RealArray rr(r.shape(0));
+        for (py::ssize_t k = 0; k < r.shape(0); ++k) rr[k] = r.at(k);
+        gbm::ParticleState::check_masses(rr, s.particles.density, s.model.thickness);
+        s.particles.radius = rr;
         s.particles.update_mass(s.model.thickness);
         s.invalidate_lists();
       },
@@ -131,7 +134,10 @@ void export_simulation(py::module_& m) {
           if (!(d.at(k) > 0.0) || !std::isfinite(d.at(k)))
             gbm::fail_input("density[", k, "] = ", d.at(k),
                             " is not allowed: it must be finite and > 0");
-        for (py::ssize_t k = 0; k < d.shape(0); ++k) s.particles.density[k] = d.at(k);
+        gbm::RealArray dd(d.shape(0));
+        for (py::ssize_t k = 0; k < d.shape(0); ++k) dd[k] = d.at(k);
+        gbm::ParticleState::check_masses(s.particles.radius, dd, s.model.thickness);
+        s.particles.density = dd;
         s.particles.update_mass(s.model.thickness);
         s.invalidate_lists();
       },

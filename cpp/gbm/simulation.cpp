@@ -44,14 +44,14 @@ int Simulation::add_wall(const Vec2& point, const Vec2& normal, const Vec2& velo
   require_finite("wall velocity x", velocity.x());
   require_finite("wall velocity y", velocity.y());
   require_non_negative("wall fric", fric);
-  const Real len = normal.norm();
-  if (!(len > 1e-12) || !std::isfinite(len))
+  Vec2 unit;
+  if (!unit_direction(normal, unit))
     fail_input("wall normal = (", normal.x(), ", ", normal.y(),
                ") is not allowed: it must be a finite, non-zero vector");
   if (walls.size() >= 65535) fail_input("too many walls: at most 65535");
   Wall w;
   w.point = point;
-  w.normal = normal / len;
+  w.normal = unit;
   w.velocity = velocity;
   w.fric = fric;
   walls.push_back(w);
@@ -118,6 +118,7 @@ void Simulation::set_gravity(const Vec2& g) {
 
 void Simulation::set_thickness(Real t) {
   require_positive("thickness", t);
+  ParticleState::check_masses(particles.radius, particles.density, t);
   model.thickness = t;
   particles.update_mass(t);
   invalidate_lists();
@@ -728,6 +729,10 @@ void Simulation::run(std::int64_t n_steps) {
   if (n_steps < 0) fail_input("n_steps = ", n_steps, " is not allowed: it must be >= 0");
   if (particles.size() == 0) fail_input("the simulation has no particles: add discs first");
   prepare();
+  if (!(dt_ > 0.0) || !std::isfinite(dt_))
+    throw SimulationError(concat("the timestep is ", dt_,
+                                 " s: the masses or stiffnesses are out of the range double "
+                                 "precision resolves (check thickness, density and radii)"));
   const bool servos =
       std::any_of(walls.begin(), walls.end(), [](const Wall& w) { return w.servo; });
   for (std::int64_t s = 0; s < n_steps; ++s) {

@@ -56,14 +56,14 @@ void Simulation::add_smooth_joints(const std::vector<Tag>& a, const std::vector<
     detail::require_non_negative_at("sj_coh", k, p.coh);
     detail::require_non_negative_at("tan(sj_fa)", k, p.tan_fa);
     detail::require_positive_at("sj_rmul", k, rmul[k]);
-    const Real len = normal[k].norm();
-    if (!(len > 1e-12) || !std::isfinite(len))
+    Vec2 unit;
+    if (!unit_direction(normal[k], unit))
       fail_input("joint normal[", k, "] = (", normal[k].x(), ", ", normal[k].y(),
                  ") is not allowed: it must be a finite, non-zero vector");
     const Vec2 centre_line =
         (particles.pos.row(particles.index_of(b[k])) - particles.pos.row(particles.index_of(a[k])))
             .transpose();
-    if (std::abs(normal[k].dot(centre_line)) < 1e-6 * len * centre_line.norm())
+    if (std::abs(unit.dot(centre_line)) < 1e-6 * centre_line.norm())
       fail_input("joint normal[", k, "] = (", normal[k].x(), ", ", normal[k].y(),
                  ") is not allowed: it is perpendicular to the centre line of tags ", a[k], " and ",
                  b[k], ", so which side each particle is on is undefined");
@@ -88,7 +88,8 @@ void Simulation::add_smooth_joints(const std::vector<Tag>& a, const std::vector<
   JointTable& J = joints_;
   for (std::size_t k = 0; k < nj; ++k) {
     const Index ia = particles.index_of(a[k]), ib = particles.index_of(b[k]);
-    Vec2 n = normal[k] / normal[k].norm();
+    Vec2 n;
+    unit_direction(normal[k], n);  // checked above
     // surface 2 is the side n̂_j points into: make it the side of the second particle
     if (n.dot((particles.pos.row(ib) - particles.pos.row(ia)).transpose()) < 0.0) n = -n;
     J.ta.push_back(a[k]);

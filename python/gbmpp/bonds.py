@@ -7,6 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gbmpp.checks import number
+
 
 @dataclass(frozen=True)
 class ParallelBond:
@@ -27,6 +29,11 @@ class ParallelBond:
     pb_mcf: float = 1.0
 
     def __post_init__(self) -> None:
+        for name in ("pb_ten", "pb_coh", "pb_fa", "pb_kn", "pb_ks", "pb_emod", "pb_kratio",
+                     "pb_rmul", "pb_mcf"):
+            value = getattr(self, name)
+            if value is not None:  # a number (not a bool or a string), named if not
+                number(name, value, "a real number")
         direct = self.pb_kn is not None or self.pb_ks is not None
         deform = self.pb_emod is not None or self.pb_kratio is not None
         if direct == deform:

@@ -40,9 +40,12 @@ def _fraction(text: str) -> float:
 
 
 def _threads(text: str) -> int:
+    from gbmpp.simulation import MAX_THREADS
+
     value = _seed(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{text!r} is not allowed: it must be >= 1")
+    if not 1 <= value <= MAX_THREADS:
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed: it must lie in "
+                                         f"[1, {MAX_THREADS}]")
     return value
 
 

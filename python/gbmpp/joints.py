@@ -5,6 +5,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
+from gbmpp.checks import number
+
 
 @dataclass(frozen=True)
 class SmoothJoint:
@@ -27,6 +31,11 @@ class SmoothJoint:
     bonded: bool = True
 
     def __post_init__(self) -> None:
+        for name in ("sj_kn", "sj_ks", "sj_fric", "sj_da", "sj_ten", "sj_coh", "sj_fa",
+                     "sj_rmul"):
+            number(name, getattr(self, name), "a real number")
+        if not isinstance(self.bonded, bool | np.bool_):
+            raise ValueError(f"bonded = {self.bonded!r} is not allowed: it must be True or False")
         for name in ("sj_kn", "sj_ks", "sj_fric", "sj_ten", "sj_coh"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):

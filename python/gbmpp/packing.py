@@ -20,6 +20,18 @@ from gbmpp.simulation import Simulation
 
 CHUNK = 250  # steps between equilibrium checks
 MIN_CONTACTS = 3  # a disc with fewer is a floater (PFC convention)
+MAX_THREADS = 2**31 - 1  # the engine keeps the thread count in a C int
+
+
+def check_threads(threads: object) -> None:
+    """None (all cores) or an integer in [1, MAX_THREADS]; else a ValueError naming `threads`
+    (the engine's binding would raise an unhelpful TypeError for a too-large integer)."""
+    if threads is None:
+        return
+    if isinstance(threads, bool) or not isinstance(threads, int | np.integer) or not (
+            1 <= threads <= MAX_THREADS):
+        raise ValueError(f"threads = {threads!r} is not allowed: give None (all cores) or an "
+                         f"integer in [1, {MAX_THREADS}]")
 
 
 @dataclass
@@ -84,20 +96,32 @@ class _Relaxer:
                 return
 
 
-def _wedge_all(centres: np.ndarray, radii: np.ndarray, p0: np.ndarray, r0: np.ndarray
-               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Discs tangent to three discs (Apollonius, externally), batched: centres (B, 3, 2), radii
-    (B, 3); Newton on |p − c_k| − r_k = ρ from (p0 (B, 2), r0 (B,)). Returns p (B, 2), ρ (B,) and
-    a (B,) converged flag."""
+def _wedge_all(centres: np.ndarray, radii: np.ndarray, p0: np.ndarray, r0: np.ndarray,
+               normals: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Discs tangent to three members (Apollonius, externally), batched: centres (B, 3, 2),
+    radii (B, 3); Newton on |p − c_k| − r_k = ρ from (p0 (B, 2), r0 (B,)). A member with a
+    non-zero row in `normals` (B, 3, 2) is a wall line through c_k with that unit normal
+    pointing to the discs: its condition is (p − c_k)·n_k = ρ. Returns p (B, 2), ρ (B,) and a
+    (B,) converged flag."""
+    if normals is None:
+        normals = np.zeros_like(centres)
+    wall = np.any(normals != 0, axis=2)  # (B, 3)
     p, rho = p0.astype(float).copy(), r0.astype(float).copy()
     ok = np.ones(len(p), dtype=bool)
-    for _ in range(30):
+
+    def residual(p: np.ndarray, rho: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         d = p[:, None, :] - centres  # (B, 3, 2)
         dist = np.linalg.norm(d, axis=2)
-        ok &= np.all(dist > 0, axis=1)
         dist = np.where(dist > 0, dist, 1.0)
-        f = dist - radii - rho[:, None]
-        jac = np.concatenate([d / dist[:, :, None], -np.ones((len(p), 3, 1))], axis=2)
+        along = np.einsum("bkj,bkj->bk", d, normals)
+        f = np.where(wall, along, dist - radii) - rho[:, None]
+        grad = np.where(wall[:, :, None], normals, d / dist[:, :, None])
+        return f, grad, dist
+
+    for _ in range(30):
+        f, grad, dist = residual(p, rho)
+        ok &= np.all((dist > 0) | wall, axis=1)
+        jac = np.concatenate([grad, -np.ones((len(p), 3, 1))], axis=2)
         det_ok = np.abs(np.linalg.det(jac)) > 1e-12
         ok &= det_ok
         jac[~det_ok] = np.eye(3)
@@ -107,34 +131,50 @@ def _wedge_all(centres: np.ndarray, radii: np.ndarray, p0: np.ndarray, r0: np.nd
         if np.all(np.max(np.abs(delta), axis=1) < 1e-12 * r0):
             break
     # converged means tangent to all three, to 1e-9 of the radius
-    d = np.linalg.norm(p[:, None, :] - centres, axis=2)
-    tangent = np.max(np.abs(d - radii - rho[:, None]), axis=1) < 1e-9 * r0
+    f, _, _ = residual(p, rho)
+    tangent = np.max(np.abs(f), axis=1) < 1e-9 * r0
     return p, rho, ok & tangent & np.all(np.isfinite(p), axis=1) & np.isfinite(rho)
 
 
 def _fix_floaters(sim: Simulation, floaters: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> int:
     """Wedge each floater into its cage: move it and grow it (never shrink, at most 1.6×) so that
-    it just touches three of its 8 nearest neighbours and overlaps nothing else, which loads the
-    network far less than growing it in place. Returns how many were wedged."""
+    it just touches three of its 8 nearest neighbours and its nearest wall, and overlaps nothing
+    else, which loads the network far less than growing it in place. Returns how many were
+    wedged."""
     pos = np.array(sim.positions)
     r = np.array(sim.radii)
-    nf = len(floaters)
-    k = min(len(pos), 12)
+    n, nf = len(pos), len(floaters)
+    k = min(n, 12)
     _, idx = cKDTree(pos).query(pos[floaters], k=k)
     idx = idx[:, 1:]  # (F, k − 1), the floater itself dropped (it is its own nearest)
-    m = min(8, idx.shape[1])
+    # The nearest vessel wall can be a cage member too: it is appended after the real discs,
+    # one member per floater (a point on the wall line and its inward normal)
+    wall_n = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
+    wall_d = np.column_stack([pos[floaters, 0] - lo[0], hi[0] - pos[floaters, 0],
+                              pos[floaters, 1] - lo[1], hi[1] - pos[floaters, 1]])
+    near_wall = np.argmin(wall_d, axis=1)
+    foot = pos[floaters] - wall_d[np.arange(nf), near_wall][:, None] * wall_n[near_wall]
+    pos_all = np.vstack([pos, foot])
+    r_all = np.concatenate([r, np.zeros(nf)])
+    normal_all = np.vstack([np.zeros_like(pos), wall_n[near_wall]])
+    # the wall right after the 8 nearest discs: among the cage candidates
+    idx = np.column_stack([idx[:, :8], n + np.arange(nf), idx[:, 8:]])
+    m = min(9, idx.shape[1])
     trios = np.array([t for t in itertools.combinations(range(m), 3)])  # (T, 3)
     nt = len(trios)
     members = idx[:, trios]  # (F, T, 3)
-    p, rho, ok = _wedge_all(pos[members].reshape(-1, 3, 2), r[members].reshape(-1, 3),
-                            np.repeat(pos[floaters], nt, axis=0), np.repeat(r[floaters], nt))
+    p, rho, ok = _wedge_all(pos_all[members].reshape(-1, 3, 2), r_all[members].reshape(-1, 3),
+                            np.repeat(pos[floaters], nt, axis=0), np.repeat(r[floaters], nt),
+                            normal_all[members].reshape(-1, 3, 2))
     p, rho, ok = p.reshape(nf, nt, 2), rho.reshape(nf, nt), ok.reshape(nf, nt)
     r_f, x_f = r[floaters][:, None], pos[floaters][:, None, :]
     ok &= (rho >= r_f) & (rho <= 1.6 * r_f) & (np.linalg.norm(p - x_f, axis=2) <= 1.5 * r_f)
-    ok &= np.minimum(np.min(p - lo, axis=2), np.min(hi - p, axis=2)) >= rho
-    # no overlap with the other nearest neighbours (the trio itself is tangent)
-    gaps = (np.linalg.norm(p[:, :, None, :] - pos[idx][:, None, :, :], axis=3)
-            - r[idx][:, None, :] - rho[:, :, None])  # (F, T, k − 1)
+    # inside the vessel (a wall member is tangent: allow its round-off)
+    ok &= np.minimum(np.min(p - lo, axis=2), np.min(hi - p, axis=2)) >= rho * (1 - 1e-9)
+    # no overlap with the other nearest discs (the trio itself is tangent; walls: above)
+    disc_idx = np.where(idx < n, idx, idx[:, :1])  # a wall column checks a real disc twice
+    gaps = (np.linalg.norm(p[:, :, None, :] - pos[disc_idx][:, None, :, :], axis=3)
+            - r[disc_idx][:, None, :] - rho[:, :, None])  # (F, T, k)
     in_trio = np.zeros((nt, idx.shape[1]), dtype=bool)
     in_trio[np.arange(nt)[:, None], trios] = True
     ok &= np.all((gaps >= -1e-12 * r_f[:, :, None]) | in_trio[None], axis=2)
@@ -149,10 +189,14 @@ def _fix_floaters(sim: Simulation, floaters: np.ndarray, lo: np.ndarray, hi: np.
     wedged = 0
     for f in found:
         i = floaters[f]
-        new_p, new_r = p[f, best[f]], rho[f, best[f]] * (1 + 1e-6)  # contact at ~genesis overlap
+        # contacts at about the genesis overlap; against a wall 10× less, since the wall stress
+        # was just brought to σ0 (measured: +6 % on a 737-disc box at 1e-6)
+        grow = 1e-7 if np.any(idx[f, trios[best[f]]] >= n) else 1e-6
+        new_p, new_r = p[f, best[f]], rho[f, best[f]] * (1 + grow)
         near = np.array(tree.query_ball_point(new_p, new_r + reach), dtype=np.int64)
         near = near[near != i]
         trio = idx[f, trios[best[f]]]
+        trio = trio[trio < n]  # a wall member is no disc
         others = near[~np.isin(near, trio) | moved[near]]
         if len(others) and np.any(np.linalg.norm(pos[others] - new_p, axis=1) - r[others]
                                   < new_r * (1 - 1e-5)):
@@ -179,6 +223,7 @@ def pack_box(width: float, height: float, radii: np.ndarray, *, seed: int, emod:
     The vessel keeps its size; the stress is set by the radii. Deterministic for a seed,
     whatever the thread count (default: all cores).
     """
+    check_threads(threads)
     rng = np.random.default_rng(seed)
     r = np.asarray(radii, dtype=float).copy()
     n = len(r)
@@ -187,6 +232,10 @@ def pack_box(width: float, height: float, radii: np.ndarray, *, seed: int, emod:
                            rng.uniform(start * r, height - start * r)])
     sim = Simulation(damping=0.7, thickness=thickness, num_threads=threads or os.cpu_count() or 1)
     sim.add_discs(pos, start * r, density)
+    # neighbours close in memory: the random placement would make every step cache-bound (the
+    # packing is returned in the input order all the same)
+    sim.sort_spatially()
+    r = np.array(sim.radii) / start  # in the new row order (exact: start is a power of 2)
     sim.set_linear(emod=emod, kratio=kratio, fric=0.0)
     sim.track_energy = False  # not needed here: 10–25 % of the step
     sim.add_wall((0.0, 0.0), (1.0, 0.0))
@@ -229,7 +278,7 @@ def pack_box(width: float, height: float, radii: np.ndarray, *, seed: int, emod:
     #    that cannot be wedged (against a wall, no fitting cage) are left. This is the last step
     #    before bonding: relaxing a near-jamming packing afterwards turns other discs into
     #    rattlers (measured: 128 floaters → 18 after wedging → 91 after 2,000 more steps)
-    for _ in range(3):  # later passes take the ones refused for a neighbour wedged before
+    for _ in range(6):  # later passes take the ones refused for a neighbour wedged before
         floaters = np.flatnonzero(_contact_counts(sim) < MIN_CONTACTS)
         if len(floaters) <= 0.01 * n:
             break
@@ -238,8 +287,10 @@ def pack_box(width: float, height: float, radii: np.ndarray, *, seed: int, emod:
         sim._core.refresh()
     bar.close()
     counts = _contact_counts(sim)
+    back = np.argsort(np.array(sim.tags))  # rows were sorted in space: return the input order
     return Packing(
-        positions=np.array(sim.positions), radii=np.array(sim.radii), width=width, height=height,
+        positions=np.array(sim.positions)[back], radii=np.array(sim.radii)[back], width=width,
+        height=height,
         stress=_wall_stress(sim, width, height),
         n_floaters=int(np.count_nonzero(counts < MIN_CONTACTS)),
         mean_contacts=float(counts.mean()), steps=relax.steps, stage_steps=stages)

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -108,13 +109,29 @@ class TestResult:
                              "missing") from None
         except (json.JSONDecodeError, ValueError) as err:
             raise ValueError(f"{out} holds a damaged result file: {err}") from None
+        _check_summary(summary, out / "summary.json")
         return cls(summary, history, cracks)
+
+
+def _check_summary(summary: Any, path: Path) -> None:
+    """The fields the report reads: a summary without them is not one of ours (or damaged)."""
+    ok = (isinstance(summary, dict) and isinstance(summary.get("test"), str)
+          and isinstance(summary.get("rock"), str)
+          and isinstance(summary.get("thresholds"), dict)
+          and isinstance(summary["thresholds"].get("peak_stress"), int | float)
+          and isinstance(summary.get("cracks"), dict)
+          and isinstance(summary["cracks"].get("total"), int))
+    if not ok:
+        raise ValueError(f"{path} is not a gbmpp test summary: it needs test, rock, "
+                         "thresholds.peak_stress and cracks.total")
 
 
 def _read_csv(path: Path) -> dict[str, np.ndarray]:
     with path.open() as f:
         names = f.readline().strip().split(",")
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # a header-only file: no rows, no warning
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
     if data.size == 0:
         return {k: np.zeros(0) for k in names}
     if data.shape[1] != len(names):

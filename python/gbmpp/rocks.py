@@ -12,7 +12,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import tomllib
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -20,17 +20,32 @@ from typing import Any
 import tomli_w
 
 from gbmpp.bonds import ParallelBond
+from gbmpp.checks import huge, number
 from gbmpp.joints import SmoothJoint
 
 FRACTION_TOLERANCE = 1e-6  # area fractions must sum to 1 within this (they are inputs, not data)
 # A random 2D packing cannot be denser than hexagonal close packing (porosity 0.093); above 0.4
 # the discs no longer form a connected solid at the low genesis stress.
 POROSITY_RANGE = (0.10, 0.40)
+_FLOAT_MAX = 1.7976931348623157e308  # sys.float_info.max: larger integers do not fit a float
 
 
-def _finite_positive(name: str, value: float) -> None:
-    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} = {value!r} is not allowed: it must be a finite number > 0")
+def _finite_positive(name: str, value: Any) -> None:
+    allowed = "a finite number > 0"
+    x = number(name, value, allowed)
+    if not (math.isfinite(x) and x > 0):
+        raise ValueError(f"{name} = {value!r} is not allowed: it must be {allowed}")
+
+
+def _name(field_name: str, value: Any) -> None:
+    if not (isinstance(value, str) and value):
+        raise ValueError(f"{field_name} = {value!r} is not allowed: give a non-empty string")
+
+
+def _instance(field_name: str, value: Any, cls: type) -> None:
+    if not isinstance(value, cls):
+        raise ValueError(f"{field_name} = {value!r} is not allowed: it must be a "
+                         f"gbmpp.{cls.__name__}")
 
 
 @dataclass(frozen=True)
@@ -51,8 +66,10 @@ class GrainSize:
     def from_mean_sd(cls, mean: float, sd: float) -> GrainSize:
         """The uniform distribution with this mean and standard deviation (m)."""
         _finite_positive("grain size mean", mean)
+        allowed = "a finite number >= 0"
+        sd = number("grain size sd", sd, allowed)
         if not (math.isfinite(sd) and sd >= 0):
-            raise ValueError(f"grain size sd = {sd!r} is not allowed: it must be finite and >= 0")
+            raise ValueError(f"grain size sd = {sd!r} is not allowed: it must be {allowed}")
         half = math.sqrt(3.0) * sd
         if half >= mean:
             raise ValueError(f"grain size sd = {sd} is too large for mean = {mean}: a uniform "
@@ -80,13 +97,18 @@ class Mineral:
     color: str = "#999999"
 
     def __post_init__(self) -> None:
-        if not self.name or not isinstance(self.name, str):
-            raise ValueError(f"mineral name = {self.name!r} is not allowed: give a non-empty "
-                             "string")
-        if not (math.isfinite(self.fraction) and 0 < self.fraction <= 1):
+        _name("mineral name", self.name)
+        allowed = "a number in (0, 1]"
+        fraction = number(f"fraction of {self.name}", self.fraction, allowed)
+        if not (math.isfinite(fraction) and 0 < fraction <= 1):
             raise ValueError(f"fraction of {self.name} = {self.fraction!r} is not allowed: it must "
                              "lie in (0, 1]")
+        _instance(f"grain_size of {self.name}", self.grain_size, GrainSize)
         _finite_positive(f"density of {self.name}", self.density)
+        _instance(f"bond of {self.name}", self.bond, ParallelBond)
+        if not isinstance(self.color, str):  # written to TOML, read back as a string
+            raise ValueError(f"color of {self.name} = {self.color!r} is not allowed: give a "
+                             "matplotlib colour string such as '#999999'")
 
 
 @dataclass(frozen=True)
@@ -100,7 +122,8 @@ class LinearContact:
     def __post_init__(self) -> None:
         _finite_positive("contact emod", self.emod)
         _finite_positive("contact kratio", self.kratio)
-        if not (math.isfinite(self.fric) and self.fric >= 0):
+        fric = number("contact fric", self.fric, "a finite number >= 0")
+        if not (math.isfinite(fric) and fric >= 0):
             raise ValueError(f"contact fric = {self.fric!r} is not allowed: it must be >= 0")
 
 
@@ -119,7 +142,15 @@ class Rock:
     notes: Mapping[str, str] = field(default_factory=dict)  # where each number came from
 
     def __post_init__(self) -> None:
+        _name("rock name", self.name)
+        if isinstance(self.minerals, str | Mapping) or not isinstance(self.minerals, Iterable):
+            raise ValueError(f"minerals = {self.minerals!r} is not allowed: give a sequence of "
+                             "gbmpp.Mineral")
         object.__setattr__(self, "minerals", tuple(self.minerals))
+        for k, m in enumerate(self.minerals):
+            _instance(f"minerals[{k}]", m, Mineral)
+        _instance("joint", self.joint, SmoothJoint)
+        _instance("contact", self.contact, LinearContact)
         if not isinstance(self.notes, Mapping) or not all(
                 isinstance(k, str) and isinstance(v, str) for k, v in self.notes.items()):
             raise ValueError(f"notes = {self.notes!r} is not allowed: give a table of strings")
@@ -134,14 +165,19 @@ class Rock:
             raise ValueError(f"mineral fractions sum to {total:.6g} ({listing}): they must sum to "
                              "1")
         _finite_positive("radius_min", self.radius_min)
-        if not (math.isfinite(self.radius_ratio) and self.radius_ratio >= 1):
+        ratio = number("radius_ratio", self.radius_ratio, "a finite number >= 1")
+        if not (math.isfinite(ratio) and ratio >= 1):
             raise ValueError(f"radius_ratio = {self.radius_ratio!r} is not allowed: it must be "
                              ">= 1")
         lo, hi = POROSITY_RANGE
-        if not (math.isfinite(self.porosity) and lo <= self.porosity <= hi):
+        porosity = number("porosity", self.porosity, f"a number in [{lo}, {hi}]")
+        if not (math.isfinite(porosity) and lo <= porosity <= hi):
             raise ValueError(f"porosity = {self.porosity!r} is not allowed: a random 2D packing "
                              f"reaches {lo} to {hi}")
         _finite_positive("isotropic_stress", self.isotropic_stress)
+        if not math.isfinite(float(self.radius_min) * ratio):
+            raise ValueError(f"radius_min × radius_ratio = {self.radius_min!r} × "
+                             f"{self.radius_ratio!r} is not allowed: radius_max must be finite")
         for m in self.minerals:
             if m.grain_size.mean < 2 * self.radius_max:
                 raise ValueError(
@@ -183,7 +219,7 @@ class Rock:
         }
 
     def save(self, path: str | Path) -> None:
-        Path(path).write_text(tomli_w.dumps(self.to_dict()))
+        Path(path).write_text(tomli_w.dumps(self.to_dict()), encoding="utf-8")  # TOML is UTF-8
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "rock") -> Rock:
@@ -216,6 +252,10 @@ def _check_types(cls: type, table: Mapping[str, Any], where: str) -> None:
         if kind.startswith("float") and (isinstance(value, bool)
                                           or not isinstance(value, int | float)):
             raise ValueError(f"{where}: {f.name} = {value!r} is not allowed: it must be a number")
+        if kind.startswith("float") and isinstance(value, int) and abs(value) > _FLOAT_MAX:
+            # TOML integers are unbounded in tomllib: math.isfinite would raise OverflowError
+            raise ValueError(f"{where}: {f.name} = {huge(value)} is not allowed: it is too "
+                             "large for a float")
         if kind == "bool" and not isinstance(value, bool):
             raise ValueError(f"{where}: {f.name} = {value!r} is not allowed: it must be true or "
                              "false")
@@ -257,16 +297,31 @@ def _rock_from_dict(data: Mapping[str, Any], source: str) -> Rock:
                   source)
 
 
+def loads_rock(text: str, source: str = "rock") -> Rock:
+    """Read a rock from TOML text (the format ``Rock.save`` writes); `source` names it in
+    errors. Bad text or values raise ValueError naming the field."""
+    if not isinstance(text, str):
+        raise ValueError(f"{source}: TOML text must be a str, got {type(text).__name__}")
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise ValueError(f"rock file {source} is not valid TOML: {err}") from None
+    return _rock_from_dict(data, source)
+
+
 def load_rock(path: str | Path) -> Rock:
     """Read a rock from a TOML file (the format ``Rock.save`` writes)."""
     p = Path(path)
     try:
-        data = tomllib.loads(p.read_text())
+        text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ValueError(f"rock file {p} does not exist") from None
-    except tomllib.TOMLDecodeError as err:
-        raise ValueError(f"rock file {p} is not valid TOML: {err}") from None
-    return _rock_from_dict(data, str(p))
+    except UnicodeDecodeError as err:  # TOML is UTF-8; the codec's message names no file
+        raise ValueError(f"rock file {p} is not valid TOML: it is not UTF-8 text ({err.reason} "
+                         f"at byte {err.start})") from None
+    except OSError as err:  # a directory, no permission, ...
+        raise ValueError(f"rock file {p} cannot be read: {err.strerror or err}") from None
+    return loads_rock(text, str(p))
 
 
 # ---------------------------------------------------------------------- presets

@@ -13,6 +13,7 @@ import numpy as np
 
 from gbmpp import _core
 from gbmpp.bonds import ParallelBond
+from gbmpp.checks import float_array, integer, number, tag_array
 from gbmpp.joints import SmoothJoint
 
 FAMILIES = ("parallel_bond", "smooth_joint")
@@ -21,8 +22,16 @@ MODES = {1: "tension", 2: "shear"}
 ArrayLike = np.ndarray | Sequence[float] | float
 
 
+MAX_THREADS = 4096  # far beyond any machine this runs on: a larger count is a typo
+MAX_STEPS = 2**62  # the engine counts steps in 64 bits
+
+
+def _real(field: str, value: float) -> float:
+    return number(field, value, "a real number")
+
+
 def _as_vec2(value: ArrayLike, field: str) -> np.ndarray:
-    arr = np.asarray(value, dtype=float)
+    arr = float_array(field, value)
     if arr.shape != (2,):
         raise ValueError(f"{field} must be a 2-vector (x, y), got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
@@ -31,7 +40,7 @@ def _as_vec2(value: ArrayLike, field: str) -> np.ndarray:
 
 
 def _as_column(value: ArrayLike, n: int, field: str) -> np.ndarray:
-    arr = np.asarray(value, dtype=float)
+    arr = float_array(field, value)
     if arr.ndim == 0:
         arr = np.full(n, float(arr))
     if arr.shape != (n,):
@@ -58,8 +67,8 @@ class Simulation:
         num_threads: int | None = None,
     ) -> None:
         self._core = _core.Simulation()
-        self._core.thickness = float(thickness)
-        self._core.damping = float(damping)
+        self._core.thickness = _real("thickness", thickness)
+        self._core.damping = _real("damping", damping)
         self._core.gravity = _as_vec2(gravity, "gravity")
         if num_threads is not None:
             self.num_threads = num_threads
@@ -70,7 +79,7 @@ class Simulation:
 
         Returns the (N,) tags of the new discs.
         """
-        pos = np.asarray(positions, dtype=float)
+        pos = float_array("positions", positions)
         if pos.ndim == 1 and pos.shape == (2,):
             pos = pos.reshape(1, 2)
         if pos.ndim != 2 or pos.shape[1] != 2:
@@ -95,7 +104,7 @@ class Simulation:
         """
         return self._core.add_wall(
             _as_vec2(point, "point"), _as_vec2(normal, "normal"), _as_vec2(velocity, "velocity"),
-            float(fric),
+            _real("fric", fric),
         )
 
     def set_linear(
@@ -118,16 +127,17 @@ class Simulation:
         if direct:
             if kn is None:
                 raise ValueError("kn is missing: give kn (N/m, > 0) with ks")
-            self._core.set_linear_direct(float(kn), float(0.0 if ks is None else ks), float(fric))
+            self._core.set_linear_direct(_real("kn", kn), _real("ks", 0.0 if ks is None else ks),
+                                         _real("fric", fric))
         else:
             if emod is None or kratio is None:
                 raise ValueError("the deformability method needs both emod (Pa) and kratio")
-            self._core.set_linear_deformability(float(emod), float(kratio), float(fric))
+            self._core.set_linear_deformability(_real("emod", emod), _real("kratio", kratio),
+                                                _real("fric", fric))
 
     def add_parallel_bonds(self, tags_a: ArrayLike, tags_b: ArrayLike, bond: ParallelBond) -> int:
         """Install parallel bonds between the tag pairs; they start unloaded. Returns the count."""
-        a = np.atleast_1d(np.asarray(tags_a, dtype=np.int64))
-        b = np.atleast_1d(np.asarray(tags_b, dtype=np.int64))
+        a, b = tag_array("tags_a", tags_a), tag_array("tags_b", tags_b)
         if a.shape != b.shape or a.ndim != 1:
             raise ValueError(f"tags_a {a.shape} and tags_b {b.shape} must be 1-D and equally long")
         radii = self.radii
@@ -146,11 +156,10 @@ class Simulation:
         one (2,) normal for all): unit length not required, sign free (each is flipped to point
         from the first particle's side to the second's). Joints start unloaded; a joint pair
         never also gets a linear contact. Returns the count."""
-        a = np.atleast_1d(np.asarray(tags_a, dtype=np.int64))
-        b = np.atleast_1d(np.asarray(tags_b, dtype=np.int64))
+        a, b = tag_array("tags_a", tags_a), tag_array("tags_b", tags_b)
         if a.shape != b.shape or a.ndim != 1:
             raise ValueError(f"tags_a {a.shape} and tags_b {b.shape} must be 1-D and equally long")
-        nrm = np.asarray(normals, dtype=float)
+        nrm = float_array("normals", normals)
         if nrm.shape == (2,):
             nrm = np.tile(nrm, (len(a), 1))
         if nrm.shape != (len(a), 2):
@@ -171,7 +180,7 @@ class Simulation:
 
     def bond_contacts(self, bond: ParallelBond, gap: float = 0.0) -> int:
         """Bond every pair with gap below ``gap`` [m] (PFC ``bond gap``); returns the count."""
-        a, b = self._core.pairs_within_gap(float(gap))
+        a, b = self._core.pairs_within_gap(_real("gap", gap))
         return self.add_parallel_bonds(a, b, bond) if len(a) else 0
 
     def bonds(self) -> dict[str, np.ndarray]:
@@ -202,7 +211,8 @@ class Simulation:
         """Servo-control a wall (PFC ``wall servo``): each step its normal velocity becomes
         v = gain·(force − push)/(Σk_n·Δt), capped at ``vmax`` [m/s], where push [N] is how hard
         the particles push it back along its normal. ``force`` = σ_target × length × thickness."""
-        self._core.set_wall_servo(int(wall), True, float(force), float(vmax), float(gain))
+        self._core.set_wall_servo(int(wall), True, _real("servo force", force),
+                                  _real("servo vmax", vmax), _real("servo gain", gain))
 
     def stop_servo(self, wall: int) -> None:
         """End servo control of a wall and stop it."""
@@ -236,7 +246,7 @@ class Simulation:
 
     @damping.setter
     def damping(self, alpha: float) -> None:
-        self._core.damping = float(alpha)
+        self._core.damping = _real("damping", alpha)
 
     @property
     def track_energy(self) -> bool:
@@ -254,7 +264,7 @@ class Simulation:
 
     @num_threads.setter
     def num_threads(self, n: int) -> None:
-        self._core.num_threads = int(n)
+        self._core.num_threads = integer("threads", n, 1, MAX_THREADS)
 
     @property
     def timestep(self) -> float:
@@ -264,7 +274,7 @@ class Simulation:
     @timestep.setter
     def timestep(self, dt: float) -> None:
         """Set a fixed timestep [s]; 0 restores the automatic one. Above the limit: ValueError."""
-        self._core.set_timestep(float(dt))
+        self._core.set_timestep(_real("timestep", dt))
 
     def sort_spatially(self) -> None:
         """Reorder the particle rows along a Morton curve so neighbours sit close in memory
@@ -289,14 +299,12 @@ class Simulation:
 
     @skin.setter
     def skin(self, s: float) -> None:
-        self._core.skin = float(s)
+        self._core.skin = _real("skin", s)
 
     # ------------------------------------------------------------------ running
     def run(self, n_steps: int) -> None:
         """Advance ``n_steps`` timesteps in C++ (the GIL is released)."""
-        if isinstance(n_steps, bool) or int(n_steps) != n_steps:
-            raise ValueError(f"n_steps = {n_steps!r} is not allowed: it must be an integer >= 0")
-        self._core.run(int(n_steps))
+        self._core.run(integer("n_steps", n_steps, 0, MAX_STEPS))
 
     @property
     def step(self) -> int:

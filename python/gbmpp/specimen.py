@@ -5,6 +5,7 @@ the normal of the grain edge the centre line crosses (the nearest shared edge ot
 from __future__ import annotations
 
 import math
+import numbers
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -15,7 +16,7 @@ import numpy as np
 from gbmpp.geometry import Outline, containing_polygon
 from gbmpp.grains import METHODS, GrainStructure, build_grains
 from gbmpp.heterogeneity import design_heterogeneity, realised_heterogeneity
-from gbmpp.packing import Packing, pack_box, uniform_radii
+from gbmpp.packing import Packing, check_threads, pack_box, uniform_radii
 from gbmpp.rocks import Rock
 from gbmpp.simulation import Simulation
 
@@ -85,7 +86,13 @@ class Specimen:
 
 
 def _check_size(name: str, value: float, rock: Rock) -> None:
-    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+    # bools are not lengths; a huge int would make math.isfinite raise OverflowError
+    number = isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_)
+    try:
+        x = float(value) if number else math.nan
+    except OverflowError:
+        x = math.inf
+    if not (math.isfinite(x) and x > 0):
         raise ValueError(f"{name} = {value!r} is not allowed: it must be a finite length > 0 m")
     d_max = max(m.grain_size.d_max for m in rock.minerals)
     if value < 3 * d_max:
@@ -148,12 +155,16 @@ def make_specimen(rock: Rock, *, shape: str = "rectangle", width: float = 0.05,
                   progress: bool = False) -> Specimen:
     """Build a GBM specimen of `rock`: a rectangle width × height (UCS, biaxial) or a disc of
     `diameter` (Brazilian), in m. Deterministic for a seed."""
-    if shape not in SHAPES:
+    if not isinstance(rock, Rock):
+        raise ValueError(f"rock = {rock!r} is not allowed: give a gbmpp.Rock (e.g. "
+                         "gbmpp.rocks.get('ldb-granite'))")
+    if not isinstance(shape, str) or shape not in SHAPES:
         raise ValueError(f"shape = {shape!r} is not allowed: use one of {SHAPES}")
-    if grain_method not in METHODS:
+    if not isinstance(grain_method, str) or grain_method not in METHODS:
         raise ValueError(f"grain method = {grain_method!r} is not allowed: use one of {METHODS}")
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed = {seed!r} is not allowed: it must be an integer >= 0")
+    check_threads(threads)
     if shape == "rectangle":
         _check_size("width", width, rock)
         _check_size("height", height, rock)
@@ -194,7 +205,13 @@ def make_specimen(rock: Rock, *, shape: str = "rectangle", width: float = 0.05,
     # the lab tests report no energies: skip their bookkeeping (the motion is identical, tested);
     # set spec.sim.track_energy = True to have them
     sim.track_energy = False
-    tags = sim.add_discs(pos, rad, np.array([rock.minerals[k].density for k in mineral]))
+    first = sim.add_discs(pos, rad, np.array([rock.minerals[k].density for k in mineral]))[0]
+    # rows along a Morton curve: neighbours close in memory (1.5x faster steps at 10k discs);
+    # the per-disc arrays follow the new row order
+    sim.sort_spatially()
+    tags = np.array(sim.tags)
+    order = tags - first
+    pos, rad, owner, mineral = pos[order], rad[order], owner[order], mineral[order]
     sim.set_linear(emod=rock.contact.emod, kratio=rock.contact.kratio, fric=rock.contact.fric)
     sim.grains[:] = owner
     sim.minerals[:] = mineral

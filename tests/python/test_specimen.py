@@ -26,6 +26,11 @@ def link_table(spec):
     return b, j
 
 
+def rows(spec, tags):
+    """Current rows of tags (the specimen's rows are sorted in space, so tags are not rows)."""
+    return np.asarray(spec.sim._core.rows_of(np.asarray(tags).tolist()))
+
+
 def test_every_contact_is_a_bond_xor_a_joint(spec):
     b, j = link_table(spec)
     bonds = {(min(x, y), max(x, y)) for x, y in zip(b["tag_a"], b["tag_b"], strict=True)}
@@ -36,15 +41,17 @@ def test_every_contact_is_a_bond_xor_a_joint(spec):
     left = spec.sim._core.pairs_within_gap(BOND_GAP * spec.rock.radius_min)[0]
     assert len(left) == 0
     grain = np.array(spec.sim.grains)
-    assert np.all(grain[b["tag_a"]] == grain[b["tag_b"]])  # tags are rows: nothing was removed
-    assert np.all(grain[j["tag_a"]] != grain[j["tag_b"]])
+    assert np.all(grain[rows(spec, b["tag_a"])] == grain[rows(spec, b["tag_b"])])
+    assert np.all(grain[rows(spec, j["tag_a"])] != grain[rows(spec, j["tag_b"])])
     assert spec.n_bonds == len(bonds) and spec.n_joints == len(joints)
     # bonds carry their mineral's parameters: one intragrain bond per disc at least
     assert len(bonds) > spec.n_particles and len(joints) > 0.1 * len(bonds)
 
 
 def test_discs_join_the_grain_containing_their_centre(spec):
+    # the packing keeps the genesis order, which is the tag order; the rows are sorted in space
     owner = containing_polygon(np.array(spec.packing.positions), spec.grains.polygons)
+    owner = owner[np.array(spec.sim.tags)]
     inside = owner >= 0
     assert np.mean(inside) > 0.995
     assert np.array_equal(owner[inside], spec.particle_grain[inside])
@@ -54,8 +61,9 @@ def test_discs_join_the_grain_containing_their_centre(spec):
 
 def test_joint_normals_are_the_grain_edge_normals(spec):
     j = spec.sim.joints()
-    x = np.array(spec.packing.positions)
-    ga, gb = spec.particle_grain[j["tag_a"]], spec.particle_grain[j["tag_b"]]
+    x = np.array(spec.packing.positions)  # in tag order
+    ga = spec.particle_grain[rows(spec, j["tag_a"])]
+    gb = spec.particle_grain[rows(spec, j["tag_b"])]
     normals, _ = joint_normals(spec.grains, ga, gb, x[j["tag_a"]], x[j["tag_b"]])
     stored = np.column_stack([j["nx"], j["ny"]])
     # the engine only flips the sign (to point from the first particle's side to the second's)

@@ -20,6 +20,8 @@ void CellGrid::build(const Vec2Array& pos, const RealArray& radius, Real skin) {
   h = 2.0 * radius.maxCoeff() + skin;
   // cap the number of cells at ~4N + 64 (a sparse outlier would otherwise blow up memory)
   const Real cap = 4.0 * n + 64.0;
+  // each side first (a line of discs far apart has a tiny product but a huge side), then area
+  h = std::max({h, wx / cap, wy / cap});
   const Real ncells = (wx / h + 1.0) * (wy / h + 1.0);
   if (ncells > cap) h *= std::sqrt(ncells / cap) * 1.0001;
   nx = static_cast<int>(wx / h) + 1;

@@ -52,6 +52,7 @@ Tag ParticleState::add_discs(const Vec2Array& positions, const RealArray& radii,
     if (!(densities[k] > 0.0) || !std::isfinite(densities[k]))
       fail_input("density[", k, "] = ", densities[k], " is not allowed: it must be finite and > 0");
   }
+  check_masses(radii, densities, thickness);
   if (next_tag + m >= (Tag{1} << 31)) fail_input("too many particles: tags are limited to 2^31");
   const Index n0 = size();
   resize(n0 + m);
@@ -73,6 +74,17 @@ Tag ParticleState::add_discs(const Vec2Array& positions, const RealArray& radii,
   }
   update_mass(thickness);
   return first;
+}
+
+void ParticleState::check_masses(const RealArray& radii, const RealArray& densities,
+                                 Real thickness) {
+  for (Index k = 0; k < static_cast<Index>(radii.size()); ++k) {
+    const Real r = radii[k], m = densities[k] * kPi * r * r * thickness, i = 0.5 * m * r * r;
+    if (!(m > 0.0) || !std::isfinite(m) || !(i > 0.0) || !std::isfinite(i))
+      fail_input("radius[", k, "] = ", r, " m with density ", densities[k], " kg/m^3 and thickness ",
+                 thickness, " m is not allowed: its mass ", m, " kg and inertia ", i,
+                 " kg m^2 must be finite and > 0 in double precision");
+  }
 }
 
 void ParticleState::update_mass(Real thickness) {

@@ -49,6 +49,9 @@ struct ParticleState {
   /// checked by the caller). Tags move with their rows; rtag is updated.
   void permute(const std::vector<Index>& order);
 
+  /// InputError unless every disc's mass ρπR²t and inertia ½mR² are finite and > 0.
+  static void check_masses(const RealArray& radii, const RealArray& densities, Real thickness);
+
   /// Recompute mass and inertia of every disc (after radius, density or thickness changed).
   void update_mass(Real thickness);
 

@@ -2,7 +2,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 
 namespace gbm {
 
@@ -20,6 +23,16 @@ using FlagArray = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 1>;
 
 /// 2D cross product a × b (the z component).
 inline Real cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/// The unit vector along v, scaled first so that tiny or huge (finite) components do not
+/// underflow or overflow the norm. False for a zero or non-finite v.
+inline bool unit_direction(const Vec2& v, Vec2& out) {
+  const Real scale = std::max(std::abs(v.x()), std::abs(v.y()));
+  if (!(scale > 0.0) || !(scale <= std::numeric_limits<Real>::max())) return false;
+  out = v / scale;
+  out /= out.norm();
+  return true;
+}
 
 /// Key of an unordered particle pair: smaller tag in the high word. Tags must be < 2^31.
 inline std::uint64_t pair_key(Tag a, Tag b) {

@@ -20,7 +20,14 @@ Every method's value is reported under its name:
   ε_v rises to the end, as in most 2D UCS runs).
 
 LSR and CVS return NaN when the departure they look for stays below 1e-3 of the axial strain at
-peak (an elastic curve has none); the strain bands are taken on the deviator σ1 − σ3.
+peak (an elastic curve has none); the strain bands are taken on the deviator σ1 − σ3. ``E`` and
+``nu`` are NaN when the axial strain does not vary over the window (no slope to fit), and CVS is
+NaN then or when E is not > 0. Every returned value is finite or NaN.
+
+Bad input raises ValueError naming the argument: arrays that are not 1-D numbers of one length
+>= 5, non-finite entries (a NaN or inf in a history is a failed run, not data), a deviator that
+never rises above 0 (nothing was loaded), a non-finite or negative confinement, fractions
+outside (0, 1).
 """
 
 from __future__ import annotations
@@ -60,6 +67,60 @@ def _window(stress: np.ndarray, peak: int, at: float, half_width: float, minimum
     return sel
 
 
+def _slope(x: np.ndarray, y: np.ndarray) -> float:
+    """Least-squares slope dy/dx, NaN when x does not vary or the slope overflows (np.polyfit
+    warns, RankWarning, and can return garbage there)."""
+    sx, sy = float(np.max(np.abs(x))), float(np.max(np.abs(y)))
+    if sx == 0.0:
+        return float("nan")
+    if sy == 0.0:
+        return 0.0
+    u, v = x / sx, y / sy  # scaled to [-1, 1]: no overflow in the sums of squares
+    du, dv = u - u.mean(), v - v.mean()
+    den = float(np.dot(du, du))
+    if den == 0.0:
+        return float("nan")
+    slope = float(np.dot(du, dv)) / den * (sy / sx)
+    return slope if np.isfinite(slope) else float("nan")
+
+
+def _history(name: str, values: object) -> np.ndarray:
+    """One history column as a 1-D float array, or a ValueError naming it."""
+    try:
+        arr = np.asarray(values)
+        # complex would lose its imaginary part with only a warning; strings would be parsed
+        if arr.dtype.kind in "cmMSUV":
+            raise TypeError(f"dtype {arr.dtype}")
+        arr = arr.astype(float)
+    except (TypeError, ValueError, OverflowError) as err:
+        raise ValueError(f"{name} must hold real numbers: {err}") from None
+    if arr.ndim != 1:
+        raise ValueError(f"{name} must be 1-D (one value per sample), got shape {arr.shape}")
+    bad = np.flatnonzero(~np.isfinite(arr))
+    if len(bad):
+        raise ValueError(f"{name}[{bad[0]}] = {arr[bad[0]]} is not allowed: history values must "
+                         f"be finite ({len(bad)} of {len(arr)} are not)")
+    return arr
+
+
+def _real(value: object) -> float:
+    """A real number as a float; NaN for anything else (bools, strings, too-large integers)."""
+    if isinstance(value, bool | np.bool_) or not isinstance(value, int | float | np.number):
+        return float("nan")
+    try:
+        return float(value)
+    except (TypeError, OverflowError):  # complex, or an integer beyond the float range
+        return float("nan")
+
+
+def _parameter(name: str, value: float, lo: float, hi: float, hi_open: bool) -> float:
+    x = _real(value)
+    if not (np.isfinite(x) and lo < x and (x < hi if hi_open else x <= hi)):
+        raise ValueError(f"{name} = {value!r} is not allowed: it must lie in ({lo:g}, {hi:g}"
+                         f"{')' if hi_open else ']'}")
+    return x
+
+
 def _first_crossing(values: np.ndarray, level: float) -> int | None:
     hit = np.flatnonzero(values >= level)
     return int(hit[0]) if len(hit) else None
@@ -71,19 +132,36 @@ def analyse_compression(axial_strain: np.ndarray, lateral_strain: np.ndarray,
                         cvs_fraction: float = 0.02) -> Thresholds:
     """Thresholds of a uniaxial (confinement 0) or biaxial compression history; arrays (n,) in
     order of loading. σ1 is `axial_stress`; the deviator σ1 − σ3 is used for E and ν."""
-    ea = np.asarray(axial_strain, dtype=float)
-    el = np.asarray(lateral_strain, dtype=float)
-    s1 = np.asarray(axial_stress, dtype=float)
-    nc = np.asarray(cracks, dtype=float)
+    ea = _history("axial_strain", axial_strain)
+    el = _history("lateral_strain", lateral_strain)
+    s1 = _history("axial_stress", axial_stress)
+    nc = _history("cracks", cracks)
     n = len(s1)
     if not (len(ea) == len(el) == len(nc) == n) or n < 5:
         raise ValueError(f"history arrays must have one equal length >= 5, got {len(ea)}, "
                          f"{len(el)}, {n}, {len(nc)}")
+    sigma3 = _real(confinement)
+    if not (np.isfinite(sigma3) and sigma3 >= 0):
+        raise ValueError(f"confinement = {confinement!r} is not allowed: it must be a finite "
+                         "stress >= 0 Pa")
+    crack_fraction = _parameter("crack_fraction", crack_fraction, 0.0, 1.0, hi_open=False)
+    cvs_fraction = _parameter("cvs_fraction", cvs_fraction, 0.0, 1.0, hi_open=True)
+    # huge (unphysical) magnitudes may overflow below: such values come out NaN, without warnings
+    with np.errstate(all="ignore"):
+        return _analyse(ea, el, s1, nc, sigma3, crack_fraction, cvs_fraction)
+
+
+def _analyse(ea: np.ndarray, el: np.ndarray, s1: np.ndarray, nc: np.ndarray, confinement: float,
+             crack_fraction: float, cvs_fraction: float) -> Thresholds:
     dev = s1 - confinement
     peak = int(np.argmax(s1))
+    if not dev[peak] > 0:
+        raise ValueError(f"axial_stress peaks at {s1[peak] + 0.0:.6g} Pa (index {peak}), not "
+                         f"above the confinement {confinement:.6g} Pa: the history holds no "
+                         "loading")
     sel = _window(dev, peak, 0.5, 0.05)
-    e_mod = float(np.polyfit(ea[sel], dev[sel], 1)[0])
-    nu = float(-np.polyfit(ea[sel], el[sel], 1)[0])
+    e_mod = _slope(ea[sel], dev[sel])
+    nu = -_slope(ea[sel], el[sel])
 
     # crack damage: volumetric strain reversal before peak
     ev = ea + el
@@ -101,25 +179,25 @@ def analyse_compression(axial_strain: np.ndarray, lateral_strain: np.ndarray,
 
     # lateral strain response: departure from the chord origin → (ε_l(cd), σcd)
     ci_lsr = float("nan")
-    if cd_i > 0 and dev[cd_i] > 0:
+    if cd_i > 0 and dev[cd_i] > 0 and dev[cd_i] != dev[0]:  # a chord needs two distinct ends
         ref = el[0] + (el[cd_i] - el[0]) * (dev[: cd_i + 1] - dev[0]) / (dev[cd_i] - dev[0])
         gap = np.abs(ref - el[: cd_i + 1])
-        if np.max(gap) > floor:
+        if np.all(np.isfinite(gap)) and np.max(gap) > floor:
             ci_lsr = float(s1[int(np.argmax(gap))])
 
     # crack volumetric strain
     # strains count from the start of axial loading, at constant σ3: Δε_v,el = (1 − ν)Δσ1/E
-    crack = (ev - ev[0]) - (1.0 - nu) * (s1 - s1[0]) / e_mod
-    # the flat portion's level from 5–15 % of peak (the start of loading carries the platens'
-    # seating transient), searched from 15 % of peak on
-    pre_s, pre = dev[: peak + 1], crack[: peak + 1]  # bands on the deviator (biaxial: σ1 − σ3)
-    base_band = (pre_s >= 0.05 * dev[peak]) & (pre_s <= 0.15 * dev[peak])
-    base = float(np.mean(pre[base_band])) if np.any(base_band) else 0.0
-    search = pre_s >= 0.15 * dev[peak]
-    depart = np.abs(pre - base) * search
-    if np.max(depart) > floor:
-        out = np.flatnonzero(depart > cvs_fraction * np.max(depart))
-        ci_cvs = float(s1[out[0]])
-    else:
-        ci_cvs = float("nan")
+    ci_cvs = float("nan")
+    if np.isfinite(nu) and e_mod > 0:  # the elastic strain needs a modulus
+        crack = (ev - ev[0]) - (1.0 - nu) * (s1 - s1[0]) / e_mod
+        # the flat portion's level from 5–15 % of peak (the start of loading carries the platens'
+        # seating transient), searched from 15 % of peak on
+        pre_s, pre = dev[: peak + 1], crack[: peak + 1]  # bands on the deviator (biaxial: σ1 − σ3)
+        base_band = (pre_s >= 0.05 * dev[peak]) & (pre_s <= 0.15 * dev[peak])
+        base = float(np.mean(pre[base_band])) if np.any(base_band) else 0.0
+        search = pre_s >= 0.15 * dev[peak]
+        depart = np.abs(pre - base) * search
+        if np.all(np.isfinite(depart)) and np.max(depart) > floor:
+            out = np.flatnonzero(depart > cvs_fraction * np.max(depart))
+            ci_cvs = float(s1[out[0]])
     return Thresholds(float(s1[peak]), peak, e_mod, nu, ci_onset, ci_frac, ci_lsr, ci_cvs, cd)

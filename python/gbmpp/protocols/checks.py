@@ -78,13 +78,24 @@ def quasi_static(h: dict[str, np.ndarray], peak: int, spec: Specimen) -> list[st
         notes.append(f"not quasi-static: the platen force imbalance (95th percentile before "
                      f"peak) is {100 * imb['p95']:.2f} % of the mean (limit "
                      f"{100 * IMBALANCE_LIMIT:.0f} %); lower the strain rate")
-    volume = spec.outline.area * spec.sim._core.thickness
-    work = 0.5 * h["axial_stress"][peak] * h["axial_strain"][peak] * volume
-    if work > 0 and h["kinetic_energy"][peak] / work > KINETIC_LIMIT:
-        notes.append(f"not quasi-static: kinetic energy at peak is "
-                     f"{h['kinetic_energy'][peak] / work:.2e} of the elastic work (limit "
-                     f"{KINETIC_LIMIT:g}); lower the strain rate")
+    ke = kinetic_ratio(h, peak, spec)
+    if ke is not None and ke["p95"] > KINETIC_LIMIT:
+        notes.append(f"not quasi-static: kinetic energy is {ke['p95']:.2e} of the elastic work "
+                     f"(95th percentile before peak; limit {KINETIC_LIMIT:g}); lower the strain "
+                     "rate")
     return notes
+
+
+def kinetic_ratio(h: dict[str, np.ndarray], peak: int, spec: Specimen) -> dict[str, float] | None:
+    """Kinetic energy over the elastic work ½σεV over 20–90 % of peak. Judged like the platen
+    imbalance, by the 95th percentile: the sample at the peak itself carries the energy of the
+    cracks forming there (measured 1.6e-3 on a Brazilian disc whose pre-peak median is 3e-6 and
+    95th percentile 7.6e-5)."""
+    sel = loaded(h, peak)
+    volume = spec.outline.area * spec.sim._core.thickness
+    work = 0.5 * h["axial_stress"][sel] * h["axial_strain"][sel] * volume
+    good = work > 0
+    return spread(h["kinetic_energy"][sel][good] / work[good])
 
 
 def cracks_since(load: Loading) -> dict[str, np.ndarray]:
