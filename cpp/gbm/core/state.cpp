@@ -81,9 +81,9 @@ void ParticleState::check_masses(const RealArray& radii, const RealArray& densit
   for (Index k = 0; k < static_cast<Index>(radii.size()); ++k) {
     const Real r = radii[k], m = densities[k] * kPi * r * r * thickness, i = 0.5 * m * r * r;
     if (!(m > 0.0) || !std::isfinite(m) || !(i > 0.0) || !std::isfinite(i))
-      fail_input("radius[", k, "] = ", r, " m with density ", densities[k], " kg/m^3 and thickness ",
-                 thickness, " m is not allowed: its mass ", m, " kg and inertia ", i,
-                 " kg m^2 must be finite and > 0 in double precision");
+      fail_input("radius[", k, "] = ", r, " m with density ", densities[k],
+                 " kg/m^3 and thickness ", thickness, " m is not allowed: its mass ", m,
+                 " kg and inertia ", i, " kg m^2 must be finite and > 0 in double precision");
   }
 }
 
