@@ -184,3 +184,19 @@ def test_cli_sigterm_then_resume_gives_the_uninterrupted_result(specimen_file, t
     assert not (cut / "checkpoint.h5").exists()
     assert cli.main(["resume", str(cut)]) == 1  # nothing left to resume: one clear line
     assert "no such file" in capsys.readouterr().err
+
+
+def test_same_seed_same_specimen_and_result_for_1_and_2_threads():
+    runs = []
+    for threads in (1, 2):
+        spec = make_specimen(small_rock(), width=0.015, height=0.03, seed=4, threads=threads)
+        res = _quiet(ucs, spec, **FAST)
+        runs.append((spec, res))
+    (a, ra), (b, rb) = runs
+    assert a.summary() == b.summary()
+    _assert_same(_engine_arrays(a.sim), _engine_arrays(b.sim))
+    for k in ra.history:
+        np.testing.assert_array_equal(ra.history[k], rb.history[k], err_msg=k)
+    drop = {"wall_time_s"}
+    assert ({k: v for k, v in ra.summary.items() if k not in drop}
+            == {k: v for k, v in rb.summary.items() if k not in drop})
