@@ -436,7 +436,8 @@ void Simulation::compute_forces(Real dt) {
         continue;
       }
       const Real d = std::sqrt(d2);
-      const Real nx = d > 0.0 ? dx / d : 1.0, ny = d > 0.0 ? dy / d : 0.0;
+      const Real inv_d = d > 0.0 ? 1.0 / d : 0.0;  // one division, not two
+      const Real nx = d > 0.0 ? dx * inv_d : 1.0, ny = dy * inv_d;
       const Real overlap = sum_r - d;
       const Real ai = pr[a] - 0.5 * overlap, aj = pr[b] - 0.5 * overlap;
       // relative velocity of j w.r.t. i at the contact point, along t̂ = (−ny, nx)
@@ -489,48 +490,31 @@ void Simulation::compute_forces(Real dt) {
   const Real* jfy = joints_.fy.data();
   const Real* jmi = joints_.mi.data();
   const Real* jmj = joints_.mj.data();
-#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 4096)
+  Index bad = -1;  // a particle with a non-finite resultant (the largest row, any will do)
+#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 4096) reduction(max : bad)
   for (Index k = 0; k < n; ++k) {
     Real sx = P.mass[k] * gx, sy = P.mass[k] * gy, sm = 0.0;
-    for (Index e = start[k]; e < start[k + 1]; ++e) {
-      const Index c = adj[e] >> 1;
-      if (adj[e] & 1) {
-        sx += fx[c];
-        sy += fy[c];
-        sm += mj[c];
-      } else {
-        sx -= fx[c];
-        sy -= fy[c];
-        sm += mi[c];
+    // branch-free: the side bit picks the sign of the force and which moment applies (a
+    // data-dependent branch here mispredicts about every other entry)
+    const auto add = [&sx, &sy, &sm](const Index* adjacency, Index e0, Index e1, const Real* fx_,
+                                     const Real* fy_, const Real* mi_, const Real* mj_) {
+      for (Index e = e0; e < e1; ++e) {
+        const Index v = adjacency[e];
+        const Index c = v >> 1;
+        const Real sign = static_cast<Real>(2 * (v & 1) - 1);  // +1 on j, −1 on i (exact)
+        const Real* m = (v & 1) ? mj_ : mi_;
+        sx += sign * fx_[c];
+        sy += sign * fy_[c];
+        sm += m[c];
       }
-    }
-    for (Index e = bstart[k]; e < bstart[k + 1]; ++e) {
-      const Index b = badj[e] >> 1;
-      if (badj[e] & 1) {
-        sx += bfx[b];
-        sy += bfy[b];
-        sm += bmj[b];
-      } else {
-        sx -= bfx[b];
-        sy -= bfy[b];
-        sm += bmi[b];
-      }
-    }
-    for (Index e = jstart[k]; e < jstart[k + 1]; ++e) {
-      const Index q = jadj[e] >> 1;
-      if (jadj[e] & 1) {
-        sx += jfx[q];
-        sy += jfy[q];
-        sm += jmj[q];
-      } else {
-        sx -= jfx[q];
-        sy -= jfy[q];
-        sm += jmi[q];
-      }
-    }
+    };
+    add(adj, start[k], start[k + 1], fx, fy, mi, mj);
+    add(badj, bstart[k], bstart[k + 1], bfx, bfy, bmi, bmj);
+    add(jadj, jstart[k], jstart[k + 1], jfx, jfy, jmi, jmj);
     pf[2 * k] = sx;
     pf[2 * k + 1] = sy;
     pm[k] = sm;
+    if (!std::isfinite(sx + sy + sm)) bad = std::max(bad, k);
   }
 
   // walls: few contacts, serial and in table order
@@ -588,14 +572,18 @@ void Simulation::compute_forces(Real dt) {
   if (bonds_failed > 0) log_fresh_breaks();
   if (joints_failed > 0) log_fresh_joint_breaks();
 
-  // a non-finite force stops the run before it can reach the positions
-  for (Index k = 0; k < n; ++k) {
-    if (!std::isfinite(pf[2 * k] + pf[2 * k + 1] + pm[k])) {
-      forces_valid_ = false;
-      throw SimulationError(concat("non-finite force on particle tag ", P.tag[k], " (row ", k,
-                                   ") at step ", step_, ": force = (", pf[2 * k], ", ",
-                                   pf[2 * k + 1], "), moment = ", pm[k]));
-    }
+  // a non-finite force stops the run before it can reach the positions (walls add to the
+  // resultant after the gather: their few particles are checked here)
+  for (Index c = 0; c < W.size(); ++c) {
+    const Index k = W.p[c];
+    if (!std::isfinite(pf[2 * k] + pf[2 * k + 1] + pm[k])) bad = std::max(bad, k);
+  }
+  if (bad >= 0) {
+    const Index k = bad;
+    forces_valid_ = false;
+    throw SimulationError(concat("non-finite force on particle tag ", P.tag[k], " (row ", k,
+                                 ") at step ", step_, ": force = (", pf[2 * k], ", ", pf[2 * k + 1],
+                                 "), moment = ", pm[k]));
   }
   forces_valid_ = true;
 }

@@ -123,7 +123,8 @@ Index Simulation::compute_bond_forces(Real dt, bool track, Real& strain, Real& b
       const Index i = B.i[b], j = B.j[b];
       const Real dx = px[2 * j] - px[2 * i], dy = px[2 * j + 1] - px[2 * i + 1];
       const Real d = std::sqrt(dx * dx + dy * dy);
-      const Real nx = d > 0.0 ? dx / d : 1.0, ny = d > 0.0 ? dy / d : 0.0;
+      const Real inv_d = d > 0.0 ? 1.0 / d : 0.0;  // one division, not two
+      const Real nx = d > 0.0 ? dx * inv_d : 1.0, ny = dy * inv_d;
       const Real gap = d - pr[i] - pr[j];
       const Real ai = pr[i] + 0.5 * gap, aj = pr[j] + 0.5 * gap;
       const Real dvx = pv[2 * j] - pv[2 * i], dvy = pv[2 * j + 1] - pv[2 * i + 1];

@@ -22,7 +22,8 @@ struct JointGeometry {
 inline JointGeometry joint_geometry(const Real* px, const Real* pr, Index i, Index j) {
   const Real dx = px[2 * j] - px[2 * i], dy = px[2 * j + 1] - px[2 * i + 1];
   const Real d = std::sqrt(dx * dx + dy * dy);
-  const Real ux = d > 0.0 ? dx / d : 1.0, uy = d > 0.0 ? dy / d : 0.0;
+  const Real inv_d = d > 0.0 ? 1.0 / d : 0.0;  // one division, not two
+  const Real ux = d > 0.0 ? dx * inv_d : 1.0, uy = dy * inv_d;
   const Real ci = pr[i] + 0.5 * (d - pr[i] - pr[j]);
   JointGeometry g;
   g.rix = ci * ux;

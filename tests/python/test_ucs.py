@@ -26,7 +26,7 @@ def result():
     spec = make_specimen(small_rock(), width=0.02, height=0.04, seed=2)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the quasi-static check is asserted below instead
-        return ucs(spec, strain_rate=2.0, snapshots=(0.0005,))
+        return ucs(spec, strain_rate=1.0, snapshots=(0.0005,))  # the default rate
 
 
 def test_ucs_history_and_summary(result):
