@@ -77,6 +77,16 @@ VARIANTS = [
     ("rate 1/s, density uniform x4", {"rate": 1.0, "density": "uniformx4"}),
     ("rate 1/s, density PFC-style", {"rate": 1.0, "density": "pfc"}),
     ("rate 2/s, density PFC-style", {"rate": 2.0, "density": "pfc"}),
+    ("rate 1/s, safety 0.95, damping 0.5", {"rate": 1.0, "safety": 0.95, "damping": 0.5}),
+    ("rate 1.5/s, safety 0.95", {"rate": 1.5, "safety": 0.95}),
+    ("rate 1.5/s, safety 0.95, damping 0.5", {"rate": 1.5, "safety": 0.95, "damping": 0.5}),
+    ("rate 1/s, safety 0.95, PFC-style", {"rate": 1.0, "safety": 0.95, "density": "pfc"}),
+    ("rate 1/s, safety 0.95, damp 0.5, PFC", {"rate": 1.0, "safety": 0.95, "damping": 0.5,
+                                              "density": "pfc"}),
+    ("rate 2/s, safety 0.95, damping 0.5", {"rate": 2.0, "safety": 0.95, "damping": 0.5}),
+    ("rate 2.5/s, safety 0.95, damping 0.5", {"rate": 2.5, "safety": 0.95, "damping": 0.5}),
+    ("rate 3/s, safety 0.95, damping 0.5", {"rate": 3.0, "safety": 0.95, "damping": 0.5}),
+    ("rate 2/s, safety 0.95, damping 0.3", {"rate": 2.0, "safety": 0.95, "damping": 0.3}),
 ]
 
 
@@ -86,7 +96,9 @@ def main() -> None:
     ap.add_argument("--height", type=float, default=0.10)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--only", nargs="*", default=None, help="variant numbers to run (0 = ref)")
+    ap.add_argument("--only", nargs="*", default=None,
+                    help="variant numbers to run (0 = the reference); differences are then "
+                         "against the first one run")
     args = ap.parse_args()
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
                             text=True).stdout.strip()
@@ -97,7 +109,7 @@ def main() -> None:
     print(f"{'variant':34s} {'N':>6s} {'steps':>7s} {'wall s':>7s} {'UCS MPa':>8s} {'dUCS %':>7s} "
           f"{'E GPa':>6s} {'dE %':>6s} {'nu':>6s} {'imb p95':>8s} {'cracks':>6s}")
     for k, (name, kw) in enumerate(VARIANTS):
-        if args.only is not None and str(k) not in args.only and k != 0:
+        if args.only is not None and str(k) not in args.only:
             continue
         m = run(path, threads=args.threads, **kw)
         ref = ref or m

@@ -243,12 +243,15 @@ void Simulation::sort_spatially() {
   if (n < 2) return;
   const Real x0 = P.pos.col(0).minCoeff(), y0 = P.pos.col(1).minCoeff();
   const Real extent = std::max(P.pos.col(0).maxCoeff() - x0, P.pos.col(1).maxCoeff() - y0);
+  if (!std::isfinite(extent)) return;  // coordinates near ±1e308: no meaningful order
   // cells of one largest diameter, but never more than 2^31 per side
   const Real cell = std::max(2.0 * P.radius.maxCoeff(), extent / 2147483647.0);
   std::vector<std::pair<std::uint64_t, Tag>> code(static_cast<std::size_t>(n));
   for (Index r = 0; r < n; ++r) {
-    const auto ix = static_cast<std::uint64_t>((P.pos(r, 0) - x0) / cell);
-    const auto iy = static_cast<std::uint64_t>((P.pos(r, 1) - y0) / cell);
+    const auto ix =
+        static_cast<std::uint64_t>(std::min<Real>(4294967295.0, (P.pos(r, 0) - x0) / cell));
+    const auto iy =
+        static_cast<std::uint64_t>(std::min<Real>(4294967295.0, (P.pos(r, 1) - y0) / cell));
     code[r] = {spread_bits(ix) | (spread_bits(iy) << 1), P.tag[r]};
   }
   std::vector<Index> order(static_cast<std::size_t>(n));
@@ -731,7 +734,12 @@ void Simulation::run(std::int64_t n_steps) {
     Real wall_move = 0.0;
     for (const Wall& w : walls) wall_move = std::max(wall_move, w.moved.norm());
     const Real dt_used = dt_;
-    if (max_disp_ + wall_move > 0.5 * skin()) rebuild();
+    if (max_disp_ + wall_move > 0.5 * skin()) {
+      rebuild();
+      if (!(dt_ > 0.0) || !std::isfinite(dt_))
+        throw SimulationError(concat("the timestep became ", dt_, " s at step ", step_,
+                                     ": the stiffness bound over/underflowed"));
+    }
     compute_forces(dt_used);
   }
 }

@@ -317,6 +317,32 @@ void Simulation::load_state(const io::FileContents& in, const std::string& prefi
 
   const auto scalars_int = r.ints<std::int64_t>("scalars/int", 6);
   const bool lists_valid = scalars_int[3] != 0;
+  // every tag ever issued has an rtag slot: add_discs appends at next_tag
+  if (scalars_int[5] != static_cast<std::int64_t>(rtag.size()))
+    fail_input("checkpoint: next tag ", scalars_int[5], " does not follow the ", rtag.size(),
+               " tags issued: the file is damaged");
+  if (lists_valid && static_cast<long>(pos_build.size() / 2) != n)
+    fail_input("checkpoint: ", pos_build.size() / 2, " build positions for ", n,
+               " particles with valid lists: the file is damaged");
+  // the model must pass the checks its setters apply
+  const auto check_model = [&model_real]() {
+    require_positive("checkpoint thickness", model_real[0]);
+    require_finite("checkpoint gravity x", model_real[1]);
+    require_finite("checkpoint gravity y", model_real[2]);
+    if (!(model_real[3] >= 0.0 && model_real[3] < 1.0))
+      fail_input("checkpoint damping = ", model_real[3], " is not allowed: it lies in [0, 1)");
+    if (!(model_real[4] > 0.0 && model_real[4] <= 1.0))
+      fail_input("checkpoint safety = ", model_real[4], " is not allowed: it lies in (0, 1]");
+    for (int k : {5, 6, 7, 8, 9, 10, 11})
+      require_non_negative("checkpoint model value", model_real[k]);
+  };
+  check_model();
+  for (long w = 0; w < n_walls; ++w) {
+    const Real active = wall_rows[kWallCols * w + 10];
+    if (!(active >= 0.0 && active <= static_cast<Real>(n)))
+      fail_input("checkpoint wall ", w, " has ", active, " active contacts for ", n,
+                 " particles: the file is damaged");
+  }
   // tables of a valid list are used as they are by the next step: their rows must exist
   const long row_hi = lists_valid ? n : std::numeric_limits<long>::max();
 

@@ -13,6 +13,7 @@ the generator state needs no saving: the seed is kept with the specimen.
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 from typing import Any
 
@@ -128,7 +129,7 @@ def _read(path: str | Path, fmt: str, threads: int | None
     path = Path(path)
     if not path.is_file():
         raise ValueError(f"{path}: no such file")
-    sim = Simulation(num_threads=threads)
+    sim = Simulation(num_threads=threads or os.cpu_count() or 1)
     data, attrs = _core.checkpoint_read(str(path), sim._core)
     if attrs.get("format") != fmt:
         raise ValueError(f"{path} is a gbmpp file of format {attrs.get('format')!r}, "
@@ -151,10 +152,23 @@ def save_specimen(spec: Specimen, path: str | Path) -> Path:
     return Path(path)
 
 
+def _rebuild_specimen(path: str | Path, data: Datasets, attrs: dict[str, str],
+                      sim: Simulation) -> Specimen:
+    try:
+        spec = _specimen_from(data, _meta(attrs, "specimen", path), sim)
+    except (KeyError, IndexError, TypeError, AttributeError, ValueError) as err:
+        raise ValueError(f"{path}: the specimen record is damaged ({err!r})") from None
+    if len(spec.particle_grain) != sim.n_particles:
+        raise ValueError(f"{path}: the specimen has {len(spec.particle_grain)} grain labels for "
+                         f"{sim.n_particles} discs: the file is damaged")
+    return spec
+
+
 def load_specimen(path: str | Path, threads: int | None = None) -> Specimen:
-    """Read a file written by save_specimen (a damaged file gives a ValueError naming it)."""
+    """Read a file written by save_specimen (a damaged file gives a ValueError naming it).
+    threads: OpenMP threads (default: all cores)."""
     sim, data, attrs = _read(path, SPECIMEN_FORMAT, threads)
-    return _specimen_from(data, _meta(attrs, "specimen", path), sim)
+    return _rebuild_specimen(path, data, attrs, sim)
 
 
 def write_checkpoint(path: str | Path, state: Any) -> Path:
@@ -190,7 +204,7 @@ def read_checkpoint(path: str | Path, threads: int | None = None) -> Any:
     from gbmpp.protocols.state import TestState
 
     sim, data, attrs = _read(path, CHECKPOINT_FORMAT, threads)
-    spec = _specimen_from(data, _meta(attrs, "specimen", path), sim)
+    spec = _rebuild_specimen(path, data, attrs, sim)
     proto = _meta(attrs, "protocol", path)
     try:
         lm = proto["loading"]
@@ -205,7 +219,12 @@ def read_checkpoint(path: str | Path, threads: int | None = None) -> Any:
             prefix = f"protocol/snapshots/{k:04d}/"
             load.snapshots.append((float(strain), {
                 name[len(prefix):]: v for name, v in data.items() if name.startswith(prefix)}))
+        n, n_walls = sim.n_particles, len(sim.wall_forces())
+        rows = np.concatenate([load.gauge_left, load.gauge_right])
+        walls = [load.bottom, load.top, *(side or ())]
+        if np.any((rows < 0) | (rows >= n)) or any(not 0 <= w < n_walls for w in walls):
+            raise ValueError("a gauge row or wall index is out of range")
         return TestState(proto["test"], proto["params"], spec, load, proto["stage"],
                          proto["stage_data"], float(proto["elapsed_s"]))
-    except (KeyError, TypeError, ValueError) as err:
+    except (KeyError, IndexError, TypeError, AttributeError, ValueError) as err:
         raise ValueError(f"{path}: the protocol record is damaged ({err!r})") from None

@@ -39,6 +39,16 @@ def _fraction(text: str) -> float:
     return value
 
 
+def _unit(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not 0.0 <= value < 1.0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed: it must lie in [0, 1)")
+    return value
+
+
 def _threads(text: str) -> int:
     from gbmpp.simulation import MAX_THREADS
 
@@ -103,9 +113,17 @@ def _parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", required=True)
     p = sub.add_parser("ucs", help="uniaxial compression test of a rectangular specimen")
     _specimen_args(p, "rectangle")
-    p.add_argument("--strain-rate", type=_positive, default=1.0, help="1/s (default 1)")
+    from gbmpp.protocols.ucs import DEFAULT_DAMPING, DEFAULT_SAFETY, DEFAULT_STRAIN_RATE
+
+    p.add_argument("--strain-rate", type=_positive, default=DEFAULT_STRAIN_RATE,
+                   help=f"1/s (default {DEFAULT_STRAIN_RATE:g}: within 2 %% of a 0.25/s "
+                        "reference on UCS and E, bench/RESULTS.md)")
     p.add_argument("--stop", type=_fraction, default=0.8,
                    help="stop once the stress falls below this fraction of the peak")
+    p.add_argument("--safety", type=_fraction, default=DEFAULT_SAFETY,
+                   help=f"timestep safety factor (default {DEFAULT_SAFETY:g})")
+    p.add_argument("--damping", type=_unit, default=DEFAULT_DAMPING,
+                   help=f"local damping while loading, in [0, 1) (default {DEFAULT_DAMPING:g})")
     p = sub.add_parser("brazilian", help="Brazilian test of a disc specimen")
     _specimen_args(p, "disc")
     p.add_argument("--strain-rate", type=_positive, default=0.5, help="1/s (default 0.5)")
@@ -188,21 +206,31 @@ def _watch(run: Callable[[object], object], out: Path, every_s: float, command: 
     from gbmpp.protocols import Control, Interrupted, partial_result
 
     ckpt = out / "checkpoint.h5"
+    if command != "resume":
+        ckpt.unlink(missing_ok=True)  # an earlier test's: never resume the wrong one
     control = Control(checkpoint=ckpt, every_s=every_s)
+
+    def keep(state: object, reason: str) -> str:
+        """Save the partial results; never let that hide the stop or the failure."""
+        try:
+            res = partial_result(state, reason)
+            res.save(out, report=len(res.history["step"]) >= 5)
+            return f"partial results in {out}"
+        except (ValueError, OSError) as err:
+            return f"the partial results could not be written ({err})"
+
     with warnings.catch_warnings(record=True) as caught, _stop_on_signals(control.request_stop):
         warnings.simplefilter("always")
         try:
             res = run(control)
         except gbmpp.SimulationError as err:
             if getattr(err, "state", None) is not None:  # keep what the run had computed
-                partial_result(err.state).save(out)
-                print(f"gbmpp {command}: partial results in {out}", file=sys.stderr)
+                print(f"gbmpp {command}: {keep(err.state, 'failed')}", file=sys.stderr)
             raise
         except Interrupted as stop:
-            partial_result(stop.state).save(out)
+            kept = keep(stop.state, "interrupted")
             print(f"gbmpp {command}: stopped by signal {stop.signum}: checkpoint in {ckpt}, "
-                  f"partial results in {out}; continue with: gbmpp resume {out}",
-                  file=sys.stderr)
+                  f"{kept}; continue with: gbmpp resume {out}", file=sys.stderr)
             return 128 + stop.signum
     for w in caught:
         print(f"warning: {w.message}", file=sys.stderr)
@@ -249,7 +277,8 @@ def _run(args: argparse.Namespace) -> int:
 
     kw = {"strain_rate": args.strain_rate, "stop_fraction": args.stop,
           "progress": not args.quiet, "snapshots": args.vtk_strains}
-    tests = {"ucs": lambda c: ucs(spec, control=c, **kw),
+    tests = {"ucs": lambda c: ucs(spec, control=c, safety=args.safety, damping=args.damping,
+                                  **kw),
              "brazilian": lambda c: brazilian(spec, control=c, **kw),
              "biaxial": lambda c: biaxial(spec, args.confinement, control=c, **kw)}
     return _watch(tests[args.command], args.out, args.checkpoint_every, args.command)
@@ -265,6 +294,10 @@ def main(argv: list[str] | None = None) -> int:
     except gbmpp.SimulationError as err:
         print(f"gbmpp {args.command}: the run failed: {err}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:  # a second Ctrl-C, or one during genesis: stop at once
+        print(f"gbmpp {args.command}: interrupted (the last periodic checkpoint, if any, is "
+              "intact)", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

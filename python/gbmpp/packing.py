@@ -172,9 +172,10 @@ def _fix_floaters(sim: Simulation, floaters: np.ndarray, lo: np.ndarray, hi: np.
     # inside the vessel (a wall member is tangent: allow its round-off)
     ok &= np.minimum(np.min(p - lo, axis=2), np.min(hi - p, axis=2)) >= rho * (1 - 1e-9)
     # no overlap with the other nearest discs (the trio itself is tangent; walls: above)
-    disc_idx = np.where(idx < n, idx, idx[:, :1])  # a wall column checks a real disc twice
+    disc_idx = np.where(idx < n, idx, 0)
     gaps = (np.linalg.norm(p[:, :, None, :] - pos[disc_idx][:, None, :, :], axis=3)
             - r[disc_idx][:, None, :] - rho[:, :, None])  # (F, T, k)
+    gaps[:, :, idx[0] >= n] = np.inf  # the wall column (checked against the vessel above)
     in_trio = np.zeros((nt, idx.shape[1]), dtype=bool)
     in_trio[np.arange(nt)[:, None], trios] = True
     ok &= np.all((gaps >= -1e-12 * r_f[:, :, None]) | in_trio[None], axis=2)

@@ -233,11 +233,15 @@ class Simulation:
     def fix(self, rows: ArrayLike, *, vx: bool = True, vy: bool = True, spin: bool = True) -> None:
         """Prescribe the velocity components of the given particle rows (they keep their value)."""
         flags = (1 if vx else 0) | (2 if vy else 0) | (4 if spin else 0)
-        self._core.set_fixity(np.atleast_1d(np.asarray(rows, dtype=np.int64)), flags)
+        self._core.set_fixity(tag_array("rows", rows), flags)  # whole numbers, as tags are
 
     def remove(self, mask: ArrayLike) -> None:
         """Remove the particles where ``mask`` (N,) is true."""
-        self._core.remove(np.asarray(mask, dtype=bool))
+        m = np.asarray(mask)
+        if m.dtype != np.bool_:
+            raise ValueError(f"mask must be a boolean array of shape ({self.n_particles},), got "
+                             f"{m.dtype}")
+        self._core.remove(m)
 
     # ------------------------------------------------------------------ parameters
     @property

@@ -134,6 +134,14 @@ TEST(Checkpoint, DamagedStateIsRefusedAndLeavesTheSimulationAsItWas) {
   bad_shape.datasets["engine/particles/vel"].f64.resize(10);
   EXPECT_THROW(dst.load_state(bad_shape, "engine/"), InputError);
 
+  io::FileContents bad_tag = c;
+  bad_tag.datasets["engine/scalars/int"].i64[5] += 5;  // next tag beyond the rtag table
+  EXPECT_THROW(dst.load_state(bad_tag, "engine/"), InputError);
+
+  io::FileContents bad_model = c;
+  bad_model.datasets["engine/model/real"].f64[3] = 1.5;  // damping outside [0, 1)
+  EXPECT_THROW(dst.load_state(bad_model, "engine/"), InputError);
+
   EXPECT_EQ(dst.particles.size(), n0);
   EXPECT_EQ(dst.particles.pos(0, 0), x0);
 }

@@ -200,3 +200,17 @@ def test_same_seed_same_specimen_and_result_for_1_and_2_threads():
     drop = {"wall_time_s"}
     assert ({k: v for k, v in ra.summary.items() if k not in drop}
             == {k: v for k, v in rb.summary.items() if k not in drop})
+
+
+def test_stop_in_the_first_chunks_keeps_partial_results(specimen_file, tmp_path):
+    from gbmpp.protocols import partial_result
+
+    path, _ = specimen_file
+    for run in (lambda c: biaxial(load_specimen(path), 5e6, control=c, **FAST),  # consolidating
+                lambda c: ucs(load_specimen(path), control=c, **FAST)):  # 2 samples
+        with pytest.raises(Interrupted) as stop:
+            _quiet(run, Control(stop_after_chunks=1))
+        res = partial_result(stop.value.state)
+        assert res.summary["stop"] == "interrupted" and "too short" in res.warnings[0]
+        res.save(tmp_path / stop.value.state.test, report=False)
+        assert (tmp_path / stop.value.state.test / "summary.json").exists()

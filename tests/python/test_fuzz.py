@@ -1194,3 +1194,11 @@ def test_regression_report_missing_summary_keys(tmp_path: Path, capsys: Any) -> 
     (tmp_path / "history.csv").write_text("axial_strain,axial_stress\n0,0\n1e-3,1e6\n")
     (tmp_path / "cracks.csv").write_text("step\n")
     assert cli.main(["report", str(tmp_path)]) == 1
+
+
+def test_regression_nan_in_a_normal_is_refused() -> None:
+    # max(|x|, NaN) is |x|: the normal's scale once hid a NaN y component
+    sim = _two_disc_sim()
+    with pytest.raises(ValueError, match="normal"):
+        sim.add_smooth_joints([0], [1], gbmpp.SmoothJoint(sj_kn=1.0, sj_ks=1.0),
+                              [1.0, math.nan])

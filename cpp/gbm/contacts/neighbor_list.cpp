@@ -16,7 +16,9 @@ void CellGrid::build(const Vec2Array& pos, const RealArray& radius, Real skin) {
   }
   const Real xmin = pos.col(0).minCoeff(), xmax = pos.col(0).maxCoeff();
   const Real ymin = pos.col(1).minCoeff(), ymax = pos.col(1).maxCoeff();
-  const Real wx = xmax - xmin, wy = ymax - ymin;
+  // coordinates near ±1e308 are finite but their span is not: one cell then (correct, slow)
+  const Real wx = std::isfinite(xmax - xmin) ? xmax - xmin : 0.0;
+  const Real wy = std::isfinite(ymax - ymin) ? ymax - ymin : 0.0;
   h = 2.0 * radius.maxCoeff() + skin;
   // cap the number of cells at ~4N + 64 (a sparse outlier would otherwise blow up memory)
   const Real cap = 4.0 * n + 64.0;
@@ -31,8 +33,9 @@ void CellGrid::build(const Vec2Array& pos, const RealArray& radius, Real skin) {
   const std::size_t nc = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
   cell_start.assign(nc + 1, 0);
   for (Index p = 0; p < n; ++p) {
-    int cx = std::min(nx - 1, static_cast<int>((pos(p, 0) - x0) / h));
-    int cy = std::min(ny - 1, static_cast<int>((pos(p, 1) - y0) / h));
+    // clamped as reals first: an offset beyond the int range is not castable
+    const int cx = static_cast<int>(std::min<Real>(nx - 1, (pos(p, 0) - x0) / h));
+    const int cy = static_cast<int>(std::min<Real>(ny - 1, (pos(p, 1) - y0) / h));
     cell_of[p] = cy * nx + cx;
     ++cell_start[cell_of[p] + 1];
   }

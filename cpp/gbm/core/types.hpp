@@ -27,6 +27,7 @@ inline Real cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() *
 /// The unit vector along v, scaled first so that tiny or huge (finite) components do not
 /// underflow or overflow the norm. False for a zero or non-finite v.
 inline bool unit_direction(const Vec2& v, Vec2& out) {
+  if (!std::isfinite(v.x()) || !std::isfinite(v.y())) return false;  // max() would hide a NaN
   const Real scale = std::max(std::abs(v.x()), std::abs(v.y()));
   if (!(scale > 0.0) || !(scale <= std::numeric_limits<Real>::max())) return false;
   out = v / scale;

@@ -31,9 +31,22 @@ struct Visit {
   std::string error;
 };
 
+herr_t read_dataset(hid_t root, const char* name, Visit* v);
+
+// The HDF5 C library calls this: no C++ exception may cross it (bad_alloc for a damaged file
+// that declares a huge dataset is turned into an error message).
 herr_t visit_dataset(hid_t root, const char* name, const H5O_info_t* info, void* data) {
   auto* v = static_cast<Visit*>(data);
   if (info->type != H5O_TYPE_DATASET) return 0;
+  try {
+    return read_dataset(root, name, v);
+  } catch (const std::exception& e) {
+    v->error = std::string("cannot read dataset ") + name + " (" + e.what() + ")";
+    return -1;
+  }
+}
+
+herr_t read_dataset(hid_t root, const char* name, Visit* v) {
   Handle ds{H5Dopen2(root, name, H5P_DEFAULT), H5Dclose};
   if (ds.id < 0) {
     v->error = std::string("cannot open dataset ") + name;
@@ -49,8 +62,13 @@ herr_t visit_dataset(hid_t root, const char* name, const H5O_info_t* info, void*
   H5Sget_simple_extent_dims(space.id, dims, nullptr);
   Dataset d;
   std::size_t n = 1;
+  constexpr std::size_t kMaxElements = std::size_t{1} << 40;  // 8 TB of doubles: damaged
   for (int k = 0; k < rank; ++k) {
     d.shape.push_back(static_cast<std::size_t>(dims[k]));
+    if (dims[k] > 0 && n > kMaxElements / dims[k]) {
+      v->error = std::string("dataset ") + name + " declares an impossible size (damaged file)";
+      return -1;
+    }
     n *= static_cast<std::size_t>(dims[k]);
   }
   Handle type{H5Dget_type(ds.id), H5Tclose};

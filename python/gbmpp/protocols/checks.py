@@ -30,9 +30,11 @@ def check_steps(chunk: int, ramp_steps: int) -> None:
 
 
 def loading_params(*, strain_rate: float, stop_fraction: float, max_strain: float, chunk: int,
-                   ramp_steps: int, snapshots: Sequence[float]) -> dict[str, Any]:
+                   ramp_steps: int, snapshots: Sequence[float], safety: float | None = None,
+                   damping: float | None = None) -> dict[str, Any]:
     """The platen-loading arguments every compression-type test takes, validated, as the JSON
-    values a checkpoint keeps."""
+    values a checkpoint keeps. safety (timestep safety factor) and damping (local damping) are
+    applied to the specimen when the test starts; None keeps the specimen's."""
     check_steps(chunk, ramp_steps)
     try:
         strains = [float(e) for e in snapshots]
@@ -41,10 +43,24 @@ def loading_params(*, strain_rate: float, stop_fraction: float, max_strain: floa
                          "axial strains in [0, 1)") from None
     if not all(0.0 <= e < 1.0 for e in strains):
         raise ValueError(f"snapshots = {strains} is not allowed: strains lie in [0, 1)")
-    return {"strain_rate": validate("strain_rate", strain_rate, 0.0, 100.0),
+    if safety is not None:
+        safety = validate("safety", safety, 0.0, 1.0)
+    if damping is not None and not (isinstance(damping, int | float)
+                                    and not isinstance(damping, bool) and 0.0 <= damping < 1.0):
+        raise ValueError(f"damping = {damping!r} is not allowed: it must lie in [0, 1)")
+    return {"safety": safety, "damping": None if damping is None else float(damping),
+            "strain_rate": validate("strain_rate", strain_rate, 0.0, 100.0),
             "stop_fraction": validate("stop_fraction", stop_fraction, 0.0, 1.0),
             "max_strain": validate("max_strain", max_strain, 0.0, 0.5),
             "chunk": chunk, "ramp_steps": ramp_steps, "snapshots": strains}
+
+
+def apply_numerics(spec: Specimen, params: dict[str, Any]) -> None:
+    """Put the test's timestep safety factor and damping on the specimen's simulation."""
+    if params["safety"] is not None:
+        spec.sim._core.safety = params["safety"]
+    if params["damping"] is not None:
+        spec.sim.damping = params["damping"]
 
 
 def loaded(h: dict[str, np.ndarray], peak: int) -> np.ndarray:

@@ -5,8 +5,11 @@ from __future__ import annotations
 
 import warnings
 
+import numpy as np
+
 from gbmpp.protocols.biaxial import advance_biaxial, finish_biaxial
 from gbmpp.protocols.brazilian import advance_brazilian, finish_brazilian
+from gbmpp.protocols.checks import base_summary, cracks_since
 from gbmpp.protocols.state import Control, TestState
 from gbmpp.protocols.ucs import advance_ucs, finish_ucs
 from gbmpp.results import TestResult
@@ -28,9 +31,21 @@ def resume(state: TestState, *, control: Control | None = None,
     return ADVANCE[_protocol(state)](state, control=control, progress=progress)
 
 
-def partial_result(state: TestState) -> TestResult:
-    """The results so far, summary stop reason "interrupted". Thresholds a short history cannot
-    give are NaN; its notes say so rather than warn."""
+def partial_result(state: TestState, reason: str = "interrupted") -> TestResult:
+    """The results so far, with stop reason `reason`. A history too short to analyse (a stop
+    in the first chunks, or during a biaxial consolidation) gives the common summary fields,
+    the peak so far and a note instead of thresholds."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return FINISH[_protocol(state)](state, "interrupted")
+        try:
+            return FINISH[_protocol(state)](state, reason)
+        except ValueError as err:
+            load = state.load
+            h = load.arrays()
+            cracks = cracks_since(load)
+            peak = float(np.max(h["axial_stress"])) if len(h["axial_stress"]) else 0.0
+            note = (f"too short to analyse ({len(h['axial_stress'])} samples, stage "
+                    f"{state.stage}): {err}")
+            summary = base_summary(state, cracks, reason, [note]) | {
+                "peak_stress_pa": peak, "thresholds": {"peak_stress": peak}}
+            return TestResult(summary, h, cracks, state.spec, [note], load.snapshots)

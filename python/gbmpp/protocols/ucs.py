@@ -8,6 +8,7 @@ from collections.abc import Sequence
 
 from gbmpp.analysis import analyse_compression
 from gbmpp.protocols.checks import (
+    apply_numerics,
     base_summary,
     cracks_since,
     imbalance,
@@ -19,18 +20,28 @@ from gbmpp.protocols.state import Control, TestState
 from gbmpp.results import TestResult
 from gbmpp.specimen import Specimen
 
+# The fastest setting within 2 % of a converged reference (ε̇ = 0.25/s) on UCS and E for the
+# LdB specimen, from bench/bench_ucs_error.py (bench/RESULTS.md): UCS +0.05 %, E −0.01 %, in
+# 33,800 steps against 79,400 at ε̇ = 1/s with PFC's safety 0.8 and damping 0.7.
+DEFAULT_STRAIN_RATE = 2.0  # 1/s
+DEFAULT_SAFETY = 0.95  # × the (conservative) stability bound
+DEFAULT_DAMPING = 0.3  # local damping while loading
 
-def ucs(spec: Specimen, *, strain_rate: float = 1.0, stop_fraction: float = 0.8,
-        max_strain: float = 0.02, chunk: int = 200, ramp_steps: int = 2000,
-        progress: bool = False, snapshots: Sequence[float] = (),
-        control: Control | None = None) -> TestResult:
+
+def ucs(spec: Specimen, *, strain_rate: float = DEFAULT_STRAIN_RATE,
+        stop_fraction: float = 0.8, max_strain: float = 0.02, chunk: int = 200,
+        ramp_steps: int = 2000, safety: float | None = DEFAULT_SAFETY,
+        damping: float | None = DEFAULT_DAMPING, progress: bool = False,
+        snapshots: Sequence[float] = (), control: Control | None = None) -> TestResult:
     """Run a UCS test on `spec` (its simulation is loaded in place). strain_rate in 1/s (each
     platen moves at ½ε̇H₀); stop when σ1 falls below stop_fraction × peak after the peak, or at
-    max_strain. Returns the history, the crack log and the summary with every threshold.
-    `control` (optional) checkpoints the running test and honours stop requests."""
+    max_strain. safety and damping are set on the specimen for the test (None keeps the
+    specimen's: PFC's 0.8 and 0.7). Returns the history, the crack log and the summary with
+    every threshold. `control` (optional) checkpoints the running test and honours stop
+    requests."""
     state = start_ucs(spec, strain_rate=strain_rate, stop_fraction=stop_fraction,
                       max_strain=max_strain, chunk=chunk, ramp_steps=ramp_steps,
-                      snapshots=snapshots)
+                      snapshots=snapshots, safety=safety, damping=damping)
     return advance_ucs(state, control=control, progress=progress)
 
 
@@ -39,6 +50,7 @@ def start_ucs(spec: Specimen, **params: object) -> TestState:
     if spec.outline.kind != "rectangle":
         raise ValueError(f"a UCS test needs a rectangular specimen, got {spec.outline.kind!r}")
     p = loading_params(**params)
+    apply_numerics(spec, p)
     load = Loading.start(spec.sim)
     load.sample()
     return TestState("ucs", p, spec, load)
@@ -67,5 +79,6 @@ def finish_ucs(state: TestState, reason: str) -> TestResult:
         "platen_imbalance_before_peak": imbalance(h, th.peak_index),
         "specimen": {"width_m": load.width0, "height_m": load.height0},
         "interpretation": "2D (plane stress): E and ν are the specimen's in-plane moduli",
+        "numerics": {"timestep_safety": spec.sim._core.safety, "damping": spec.sim.damping},
     }
     return TestResult(summary, h, cracks, spec, notes, load.snapshots)
