@@ -23,9 +23,12 @@ namespace {
 constexpr Real kHardTimestepRatio = 1.5;
 
 inline Real damped(Real f, Real v, Real alpha) {
-  // local damping: F·(1 − α·sign(F·v)), sign(0) = 0
+  // local damping: F·(1 − α·sign(F·v)), sign(0) = 0. Branch-free: while a specimen cracks the
+  // sign of F·v is random and a branch mispredicts (integrate was 24 % of a UCS step, 12 % of
+  // an elastic one); the products are the same as the branches' (1 − α·1 = 1 − α exactly)
   const Real fv = f * v;
-  return fv > 0.0 ? f * (1.0 - alpha) : (fv < 0.0 ? f * (1.0 + alpha) : f);
+  const Real sign = static_cast<Real>((fv > 0.0) - (fv < 0.0));
+  return f * (1.0 - alpha * sign);
 }
 }  // namespace
 
