@@ -9,11 +9,11 @@ point takes about ``--target`` seconds. Measures, never asserts.
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import math
 import os
 import platform
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -23,14 +23,9 @@ BENCH = Path(__file__).resolve().parent
 SIZES = (1_000, 2_000, 5_000, 10_000, 20_000, 50_000, 100_000, 200_000)
 
 
-def _load_bench_step():
-    spec = importlib.util.spec_from_file_location("bench_step", BENCH / "bench_step.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+sys.path.insert(0, str(BENCH))
+import bench_step  # noqa: E402  (a sibling script, not a package)
 
-
-bench_step = _load_bench_step()
 SCENES = {"bonded": bench_step.bonded_scene, "granular": bench_step.granular_scene}
 
 

@@ -21,7 +21,6 @@ the deck's geometry).
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import os
 import platform
 import re
@@ -42,14 +41,8 @@ REPO = BENCH.parent
 DEFAULT_DECK = REPO.parent / "shared" / "peers" / "lammps" / "in.bpm2d_ucs"
 
 
-def _load_bench_step():
-    spec = importlib.util.spec_from_file_location("bench_step", BENCH / "bench_step.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-bench_step = _load_bench_step()
+sys.path.insert(0, str(BENCH))
+import bench_step  # noqa: E402  (a sibling script, not a package)
 
 
 @dataclass

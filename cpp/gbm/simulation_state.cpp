@@ -3,8 +3,8 @@
 // (cell grid, history buffer, partial sums, stiffness bound) are rebuilt as they are used. The
 // CSR adjacencies are a function of the pair tables and are rebuilt on load.
 #include <algorithm>
+#include <array>
 #include <cstring>
-#include <initializer_list>
 #include <limits>
 #include <type_traits>
 #include <utility>
@@ -128,9 +128,34 @@ class Reader {
   std::string prefix_;
 };
 
-// (dataset name, column) lists of a table's real columns, for the save and load loops
-using Columns = std::initializer_list<std::pair<const char*, const std::vector<Real>*>>;
-using MutableColumns = std::initializer_list<std::pair<const char*, std::vector<Real>*>>;
+// The real columns of each table as (dataset name, column) pairs, one list for both the save
+// (T const) and the load loop.
+template <class T>
+auto contact_columns(T& C) {
+  return std::array{std::pair{"kn", &C.kn}, std::pair{"ks", &C.ks}, std::pair{"mu", &C.mu},
+                    std::pair{"fn", &C.fn}, std::pair{"fs", &C.fs}, std::pair{"fx", &C.fx},
+                    std::pair{"fy", &C.fy}, std::pair{"mi", &C.mi}, std::pair{"mj", &C.mj}};
+}
+template <class T>
+auto wall_contact_columns(T& W) {
+  return std::array{std::pair{"kn", &W.kn}, std::pair{"ks", &W.ks}, std::pair{"mu", &W.mu},
+                    std::pair{"fn", &W.fn}, std::pair{"fs", &W.fs}, std::pair{"fx", &W.fx},
+                    std::pair{"fy", &W.fy}, std::pair{"m", &W.m}};
+}
+template <class T>
+auto bond_columns(T& B) {
+  return std::array{std::pair{"fn", &B.fn}, std::pair{"fs", &B.fs},
+                    std::pair{"m", &B.m},   std::pair{"released", &B.released},
+                    std::pair{"fx", &B.fx}, std::pair{"fy", &B.fy},
+                    std::pair{"mi", &B.mi}, std::pair{"mj", &B.mj}};
+}
+template <class T>
+auto joint_columns(T& J) {
+  return std::array{std::pair{"area", &J.area}, std::pair{"nx", &J.nx},
+                    std::pair{"ny", &J.ny},     std::pair{"released", &J.released},
+                    std::pair{"fx", &J.fx},     std::pair{"fy", &J.fy},
+                    std::pair{"mi", &J.mi},     std::pair{"mj", &J.mj}};
+}
 
 constexpr std::size_t kWallCols = 17;
 constexpr std::size_t kCrackRealCols = 5;
@@ -180,29 +205,13 @@ void Simulation::save_state(io::FileContents& out, const std::string& prefix) co
   w.ints("contacts/i", C.i);
   w.ints("contacts/j", C.j);
   w.ints("contacts/key", C.key);
-  for (const auto& [name, v] : Columns{{"kn", &C.kn},
-                                       {"ks", &C.ks},
-                                       {"mu", &C.mu},
-                                       {"fn", &C.fn},
-                                       {"fs", &C.fs},
-                                       {"fx", &C.fx},
-                                       {"fy", &C.fy},
-                                       {"mi", &C.mi},
-                                       {"mj", &C.mj}})
-    w.reals(std::string("contacts/") + name, *v);
+  for (const auto& [name, v] : contact_columns(C)) w.reals(std::string("contacts/") + name, *v);
 
   const WallContactTable& W = wall_contacts_;
   w.ints("wall_contacts/p", W.p);
   w.ints("wall_contacts/w", W.w);
   w.ints("wall_contacts/key", W.key);
-  for (const auto& [name, v] : Columns{{"kn", &W.kn},
-                                       {"ks", &W.ks},
-                                       {"mu", &W.mu},
-                                       {"fn", &W.fn},
-                                       {"fs", &W.fs},
-                                       {"fx", &W.fx},
-                                       {"fy", &W.fy},
-                                       {"m", &W.m}})
+  for (const auto& [name, v] : wall_contact_columns(W))
     w.reals(std::string("wall_contacts/") + name, *v);
 
   const BondTable& B = bonds_;
@@ -221,15 +230,7 @@ void Simulation::save_state(io::FileContents& out, const std::string& prefix) co
   w.reals("bonds/section", bs.data(), nb, 3);
   w.ints("bonds/state", B.state);
   w.ints("bonds/fresh", B.fresh);
-  for (const auto& [name, v] : Columns{{"fn", &B.fn},
-                                       {"fs", &B.fs},
-                                       {"m", &B.m},
-                                       {"released", &B.released},
-                                       {"fx", &B.fx},
-                                       {"fy", &B.fy},
-                                       {"mi", &B.mi},
-                                       {"mj", &B.mj}})
-    w.reals(std::string("bonds/") + name, *v);
+  for (const auto& [name, v] : bond_columns(B)) w.reals(std::string("bonds/") + name, *v);
 
   const JointTable& J = joints_;
   const std::size_t nj = static_cast<std::size_t>(J.size());
@@ -251,15 +252,7 @@ void Simulation::save_state(io::FileContents& out, const std::string& prefix) co
   w.ints("joints/state", jstate);
   w.ints("joints/slip", J.slip);
   w.ints("joints/fresh", J.fresh);
-  for (const auto& [name, v] : Columns{{"area", &J.area},
-                                       {"nx", &J.nx},
-                                       {"ny", &J.ny},
-                                       {"released", &J.released},
-                                       {"fx", &J.fx},
-                                       {"fy", &J.fy},
-                                       {"mi", &J.mi},
-                                       {"mj", &J.mj}})
-    w.reals(std::string("joints/") + name, *v);
+  for (const auto& [name, v] : joint_columns(J)) w.reals(std::string("joints/") + name, *v);
 
   std::vector<Real> cr;
   std::vector<std::int64_t> ci;
@@ -353,15 +346,7 @@ void Simulation::load_state(const io::FileContents& in, const std::string& prefi
   r.require_range("contacts/i", C.i, 0, row_hi);
   r.require_range("contacts/j", C.j, 0, row_hi);
   C.key = r.ints<std::uint64_t>("contacts/key", nc);
-  for (const auto& [name, v] : MutableColumns{{"kn", &C.kn},
-                                              {"ks", &C.ks},
-                                              {"mu", &C.mu},
-                                              {"fn", &C.fn},
-                                              {"fs", &C.fs},
-                                              {"fx", &C.fx},
-                                              {"fy", &C.fy},
-                                              {"mi", &C.mi},
-                                              {"mj", &C.mj}})
+  for (const auto& [name, v] : contact_columns(C))
     *v = r.reals(std::string("contacts/") + name, nc);
 
   WallContactTable W;
@@ -371,14 +356,7 @@ void Simulation::load_state(const io::FileContents& in, const std::string& prefi
   r.require_range("wall_contacts/p", W.p, 0, row_hi);
   r.require_range("wall_contacts/w", W.w, 0, lists_valid ? n_walls : row_hi);
   W.key = r.ints<std::uint64_t>("wall_contacts/key", nw);
-  for (const auto& [name, v] : MutableColumns{{"kn", &W.kn},
-                                              {"ks", &W.ks},
-                                              {"mu", &W.mu},
-                                              {"fn", &W.fn},
-                                              {"fs", &W.fs},
-                                              {"fx", &W.fx},
-                                              {"fy", &W.fy},
-                                              {"m", &W.m}})
+  for (const auto& [name, v] : wall_contact_columns(W))
     *v = r.reals(std::string("wall_contacts/") + name, nw);
 
   BondTable B;
@@ -402,15 +380,7 @@ void Simulation::load_state(const io::FileContents& in, const std::string& prefi
   }
   B.state = r.ints<std::uint8_t>("bonds/state", nb);
   B.fresh = r.ints<std::uint8_t>("bonds/fresh", nb);
-  for (const auto& [name, v] : MutableColumns{{"fn", &B.fn},
-                                              {"fs", &B.fs},
-                                              {"m", &B.m},
-                                              {"released", &B.released},
-                                              {"fx", &B.fx},
-                                              {"fy", &B.fy},
-                                              {"mi", &B.mi},
-                                              {"mj", &B.mj}})
-    *v = r.reals(std::string("bonds/") + name, nb);
+  for (const auto& [name, v] : bond_columns(B)) *v = r.reals(std::string("bonds/") + name, nb);
 
   JointTable J;
   const long nj = static_cast<long>(r.rows("joints/ta"));
@@ -437,15 +407,7 @@ void Simulation::load_state(const io::FileContents& in, const std::string& prefi
   }
   J.slip = r.ints<std::uint8_t>("joints/slip", nj);
   J.fresh = r.ints<std::uint8_t>("joints/fresh", nj);
-  for (const auto& [name, v] : MutableColumns{{"area", &J.area},
-                                              {"nx", &J.nx},
-                                              {"ny", &J.ny},
-                                              {"released", &J.released},
-                                              {"fx", &J.fx},
-                                              {"fy", &J.fy},
-                                              {"mi", &J.mi},
-                                              {"mj", &J.mj}})
-    *v = r.reals(std::string("joints/") + name, nj);
+  for (const auto& [name, v] : joint_columns(J)) *v = r.reals(std::string("joints/") + name, nj);
   J.sorted_keys = J.key;
   std::sort(J.sorted_keys.begin(), J.sorted_keys.end());
 
