@@ -19,8 +19,11 @@ using detail::n_chunks;
 using detail::sum_in_order;
 
 namespace {
-// a fixed timestep above this multiple of the (conservative) limit stops the run
-constexpr Real kHardTimestepRatio = 1.5;
+// A fixed timestep above this multiple of the limit stops the run. The bound is a lower bound
+// of the critical timestep, but how much lower depends on the contacts: the fuzz test found a
+// deep-overlap corner where 1.41 × the bound grew the energy by 10^20 every 20 steps. So any
+// excess stops the run (the state of the last good step kept) rather than risk garbage.
+constexpr Real kHardTimestepRatio = 1.0;
 
 inline Real damped(Real f, Real v, Real alpha) {
   // local damping: F·(1 − α·sign(F·v)), sign(0) = 0. Branch-free: while a specimen cracks the
@@ -387,8 +390,8 @@ void Simulation::rebuild() {
 
   lists_valid_ = true;
   if (model.timestep > 0.0) {
-    // A fixed timestep was checked when it was set. The bound moves with the contacts: a small
-    // excess is flagged (the bound is conservative), a large one stops the run.
+    // A fixed timestep was checked when it was set. The bound moves with the contacts: an
+    // excess is counted (timestep_flags) and stops the run.
     const Real ratio = model.timestep / dt_limit_;
     if (ratio > 1.0) {
       ++timestep_exceedances_;

@@ -293,8 +293,10 @@ class Simulation:
     @property
     def timestep_flags(self) -> tuple[int, float]:
         """(list rebuilds at which a fixed timestep was above the new stability limit, the
-        largest timestep/limit ratio seen). Up to 1.5 × the limit this is a flag, not an error:
-        the bound is conservative. Above it the run stops with a SimulationError."""
+        largest timestep/limit ratio seen). Each stops the run with a SimulationError (the state
+        of the last good step is kept) and restores the automatic timestep: how far below the
+        true critical timestep the bound is depends on the contacts (1.41 × was unstable in
+        one deep-overlap case)."""
         return int(self._core.timestep_exceedances), float(self._core.max_timestep_ratio)
 
     @property

@@ -94,26 +94,25 @@ def test_fixed_timestep_at_095_of_the_limit_is_stable():
     assert sim.timestep_flags == (0, 0.0)
 
 
-def test_fixed_timestep_overtaken_by_stiffer_springs_is_flagged_then_stopped():
-    # a fixed timestep accepted while nothing was bonded; then bonds are installed: up to
-    # 1.5 × their limit the run goes on and is flagged, beyond it stops with a clear error
+def test_fixed_timestep_overtaken_by_stiffer_springs_is_flagged_and_stopped():
+    # a fixed timestep accepted while nothing was bonded; then bonds are installed so that it
+    # is 1.25 × or 3 × their limit: the run stops at once with a clear error, counts the
+    # excess and falls back to the automatic timestep, with the state of the last good step
     # nothing in range: the automatic timestep comes from one nominal contact
     dt = _bonded_lattice(seed=3, bonds=False).timestep
     ratio_at_1gpa = dt / _bonded_lattice(seed=3).stability_limit()
-    for target, stops in ((1.25, False), (3.0, True)):
+    for target in (1.25, 3.0):
         sim = _bonded_lattice(seed=3, bonds=False)
         sim.timestep = dt
         # only bonds are within range, so the limit scales as 1/√E exactly
         _install_bonds(sim, 1e9 * (target / ratio_at_1gpa) ** 2)
-        if stops:
-            with pytest.raises(gbmpp.SimulationError, match=r"x the stability limit"):
-                sim.run(10)
-            assert sim.timestep < dt  # it fell back to the automatic timestep
-        else:
-            sim.run(2000)
-            count, worst = sim.timestep_flags
-            assert count >= 1 and worst == pytest.approx(target, rel=1e-6)
-            assert np.all(np.isfinite(sim.positions))
+        with pytest.raises(gbmpp.SimulationError, match=r"x the stability limit"):
+            sim.run(10)
+        assert sim.timestep < dt  # it fell back to the automatic timestep
+        count, worst = sim.timestep_flags
+        assert count == 1 and worst == pytest.approx(target, rel=1e-6)
+        sim.run(100)  # and goes on, stably, at the automatic timestep
+        assert np.all(np.isfinite(sim.positions))
 
 
 def test_ten_to_one_stiffness_contrast_between_minerals():
