@@ -13,10 +13,22 @@ import os
 import platform
 import subprocess
 import time
+from pathlib import Path
 
 import numpy as np
 
 import gbmpp
+
+
+def cpu_name() -> str:
+    """The CPU model from /proc/cpuinfo (platform.processor() is empty on Linux)."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
 
 
 def granular_scene(nx: int, ny: int, threads: int, seed: int = 134598738) -> gbmpp.Simulation:

@@ -11,7 +11,6 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import platform
 import subprocess
 import sys
 import time
@@ -39,16 +38,6 @@ def lattice_shape(n: int) -> tuple[int, int]:
 def nice(steps: float) -> int:
     """Two significant figures, at least 10."""
     return int(float(f"{max(10.0, steps):.2g}"))
-
-
-def cpu_name() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
 
 
 def point(scene: str, n: int, threads: int, target: float, energy: bool,
@@ -90,7 +79,7 @@ def main() -> None:
 
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=BENCH,
                             capture_output=True, text=True).stdout.strip()
-    print(f"# {time.strftime('%Y-%m-%d')} {cpu_name()} "
+    print(f"# {time.strftime('%Y-%m-%d')} {bench_step.cpu_name()} "
           f"{os.cpu_count()} cpus, commit {commit}, openmp {gbmpp.has_openmp}, energy tracking "
           f"{'on' if args.energy else 'off'}, ~{args.target} s a point")
     print(f"{'scene':<10}{'threads':>8}{'N':>9}{'steps':>8}{'setup s':>9}{'wall s':>9}"

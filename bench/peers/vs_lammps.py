@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import platform
 import re
 import shutil
 import subprocess
@@ -195,16 +194,6 @@ def run_gbmpp(sites: np.ndarray, threads: int, steps: int, warmup: int, jitter: 
 
 
 # --------------------------------------------------------------------------- main
-def cpu_name() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--nx", type=int, default=100, help="deck NX (atoms ≈ 2·NX·NY)")
@@ -237,7 +226,7 @@ def main() -> None:
 
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO,
                             capture_output=True, text=True).stdout.strip()
-    print(f"# {time.strftime('%Y-%m-%d')} {cpu_name()} "
+    print(f"# {time.strftime('%Y-%m-%d')} {bench_step.cpu_name()} "
           f"{os.cpu_count()} cpus, commit {commit}, gbmpp {gbmpp.__version__} "
           f"openmp {gbmpp.has_openmp}, energy tracking {'on' if args.energy else 'off'}")
     print(f"# deck {deck}: NX={args.nx} NY={args.ny} NSTEPS={args.steps} VEL={args.vel}; "
