@@ -5,13 +5,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import platform
-import subprocess
+import sys
 import time
+from pathlib import Path
 
 from gbmpp import rocks
 from gbmpp.specimen import make_specimen
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_step import header  # noqa: E402  (a sibling script, not a package)
 
 
 def main() -> None:
@@ -21,10 +23,7 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--threads", type=int, default=None)
     args = ap.parse_args()
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                            text=True).stdout.strip()
-    print(f"# {time.strftime('%Y-%m-%d')} {platform.machine()} {os.cpu_count()} cpus, "
-          f"commit {commit}")
+    print(header())
     for seed in args.seeds:
         t0 = time.perf_counter()
         spec = make_specimen(rocks.ldb_granite(), width=args.width, height=args.height,

@@ -31,15 +31,27 @@ def cpu_name() -> str:
     return platform.processor() or platform.machine()
 
 
+def header(extra: str = "") -> str:
+    """The first line of every benchmark's output: date, CPU, cores, commit, then `extra`."""
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=Path(__file__).parent,
+                            capture_output=True, text=True).stdout.strip()
+    line = f"# {time.strftime('%Y-%m-%d')} {cpu_name()} {os.cpu_count()} cpus, commit {commit}"
+    return f"{line}, {extra}" if extra else line
+
+
+def lattice(cols: int, rows: int, a: float) -> np.ndarray:
+    """(cols·rows, 2) centres of a triangular lattice of pitch a [m], row by row."""
+    out = []
+    for j in range(rows):
+        x = (np.arange(cols) + 0.5 * (j % 2)) * a
+        out.append(np.column_stack([x, np.full(cols, j * a * np.sqrt(3) / 2)]))
+    return np.vstack(out)
+
+
 def granular_scene(nx: int, ny: int, threads: int, seed: int = 134598738) -> gbmpp.Simulation:
     rng = np.random.default_rng(seed)
     a = 1.0e-3  # lattice spacing [m]
-    rows = []
-    for j in range(2 * ny):
-        y = j * a * np.sqrt(3) / 2
-        x = (np.arange(nx) + 0.5 * (j % 2)) * a
-        rows.append(np.column_stack([x, np.full(nx, y)]))
-    pos = np.vstack(rows) + rng.uniform(-0.03, 0.03, size=(2 * nx * ny, 2)) * a
+    pos = lattice(nx, 2 * ny, a) + rng.uniform(-0.03, 0.03, size=(2 * nx * ny, 2)) * a
     sim = gbmpp.Simulation(damping=0.7, num_threads=threads)
     sim.add_discs(pos, 0.5 * 1.005 * a, 2650.0)
     sim.set_linear(emod=1e9, kratio=2.5, fric=0.5)
@@ -57,11 +69,7 @@ def bonded_scene(nx: int, ny: int, threads: int, seed: int = 134598738) -> gbmpp
     nearest-neighbour pair bonded (~3 bonds per disc), no walls (rows are not yet platens)."""
     rng = np.random.default_rng(seed)
     a = 1.0e-3
-    rows = []
-    for j in range(2 * ny):
-        x = (np.arange(nx) + 0.5 * (j % 2)) * a
-        rows.append(np.column_stack([x, np.full(nx, j * a * np.sqrt(3) / 2)]))
-    sim = bonded_discs(np.vstack(rows), a, threads, gap=1e-3 * a)
+    sim = bonded_discs(lattice(nx, 2 * ny, a), a, threads, gap=1e-3 * a)
     sim.velocities[:] = rng.normal(0.0, 1e-3, size=(sim.n_particles, 2))
     return sim
 
@@ -92,10 +100,7 @@ def main() -> None:
     ap.add_argument("--warmup", type=int, default=300)
     ap.add_argument("--energy", action="store_true", help="keep energy tracking on")
     args = ap.parse_args()
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                            text=True).stdout.strip()
-    print(f"# {time.strftime('%Y-%m-%d')} {platform.processor() or platform.machine()} "
-          f"{os.cpu_count()} cpus, commit {commit}, openmp {gbmpp.has_openmp}")
+    print(header(f"openmp {gbmpp.has_openmp}"))
     scenes = (
         ("granular", granular_scene, "contacts",
          lambda s: np.count_nonzero(s.contacts()["fn"] > 0)),

@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -77,11 +75,8 @@ def main() -> None:
         args.sizes, args.target = [1_000, 2_000], 0.1
     scenes = ("bonded", "granular") if args.scene == "both" else (args.scene,)
 
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=BENCH,
-                            capture_output=True, text=True).stdout.strip()
-    print(f"# {time.strftime('%Y-%m-%d')} {bench_step.cpu_name()} "
-          f"{os.cpu_count()} cpus, commit {commit}, openmp {gbmpp.has_openmp}, energy tracking "
-          f"{'on' if args.energy else 'off'}, ~{args.target} s a point")
+    print(bench_step.header(f"openmp {gbmpp.has_openmp}, energy tracking "
+                            f"{'on' if args.energy else 'off'}, ~{args.target} s a point"))
     print(f"{'scene':<10}{'threads':>8}{'N':>9}{'steps':>8}{'setup s':>9}{'wall s':>9}"
           f"{'particle-steps/s':>18}{'ns/particle-step':>18}")
     for scene in scenes:

@@ -18,23 +18,15 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_step import bonded_discs, measure  # noqa: E402
+from bench_step import bonded_discs, lattice, measure  # noqa: E402
 from bench_ucs_error import specimen_file  # noqa: E402
 from gbmpp.checkpoint import load_specimen  # noqa: E402
 from gbmpp.protocols.platens import Loading  # noqa: E402
 
 
-def lattice(nx: int, ny: int, a: float = 1e-3) -> np.ndarray:
-    rows = []
-    for j in range(ny):
-        x = (np.arange(nx) + 0.5 * (j % 2)) * a
-        rows.append(np.column_stack([x, np.full(nx, j * a * np.sqrt(3) / 2)]))
-    return np.vstack(rows)
-
-
 def sort_ablation(steps: int) -> None:
     for side in (100, 300):
-        pos = lattice(2 * side, side // 2)
+        pos = lattice(2 * side, side // 2, 1e-3)
         pos = pos[np.random.default_rng(0).permutation(len(pos))]
         sim = bonded_discs(pos, 1e-3, 1, 1e-6)
         sim._core.track_energy = False

@@ -13,9 +13,7 @@ variant starts from the same bonded state. Density scaling comes in two forms:
 from __future__ import annotations
 
 import argparse
-import os
-import platform
-import subprocess
+import sys
 import time
 import warnings
 from pathlib import Path
@@ -25,6 +23,9 @@ import numpy as np
 from gbmpp import make_specimen, rocks
 from gbmpp.checkpoint import load_specimen, save_specimen
 from gbmpp.protocols import ucs
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_step import header  # noqa: E402  (a sibling script, not a package)
 
 CACHE = Path(__file__).resolve().parent / ".cache"
 
@@ -100,10 +101,7 @@ def main() -> None:
                     help="variant numbers to run (0 = the reference); differences are then "
                          "against the first one run")
     args = ap.parse_args()
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                            text=True).stdout.strip()
-    print(f"# {time.strftime('%Y-%m-%d')} {platform.processor() or platform.machine()} "
-          f"{os.cpu_count()} cpus, commit {commit}, {args.threads} threads")
+    print(header(f"{args.threads} threads"))
     path = specimen_file(args.width, args.height, args.seed)
     ref = None
     print(f"{'variant':34s} {'N':>6s} {'steps':>7s} {'wall s':>7s} {'UCS MPa':>8s} {'dUCS %':>7s} "

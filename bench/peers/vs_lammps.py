@@ -224,11 +224,8 @@ def main() -> None:
         raise SystemExit(f"no deck at {deck} (give --deck)")
     dt_lmp, normalised = deck_settings(deck)
 
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO,
-                            capture_output=True, text=True).stdout.strip()
-    print(f"# {time.strftime('%Y-%m-%d')} {bench_step.cpu_name()} "
-          f"{os.cpu_count()} cpus, commit {commit}, gbmpp {gbmpp.__version__} "
-          f"openmp {gbmpp.has_openmp}, energy tracking {'on' if args.energy else 'off'}")
+    print(bench_step.header(f"gbmpp {gbmpp.__version__} openmp {gbmpp.has_openmp}, energy "
+                            f"tracking {'on' if args.energy else 'off'}"))
     print(f"# deck {deck}: NX={args.nx} NY={args.ny} NSTEPS={args.steps} VEL={args.vel}; "
           f"gbmpp warm-up {args.warmup} steps, jitter {args.jitter}, best of {args.repeat}")
 

@@ -318,18 +318,15 @@ void Simulation::load_state(const io::FileContents& in, const std::string& prefi
     fail_input("checkpoint: ", pos_build.size() / 2, " build positions for ", n,
                " particles with valid lists: the file is damaged");
   // the model must pass the checks its setters apply
-  const auto check_model = [&model_real]() {
-    require_positive("checkpoint thickness", model_real[0]);
-    require_finite("checkpoint gravity x", model_real[1]);
-    require_finite("checkpoint gravity y", model_real[2]);
-    if (!(model_real[3] >= 0.0 && model_real[3] < 1.0))
-      fail_input("checkpoint damping = ", model_real[3], " is not allowed: it lies in [0, 1)");
-    if (!(model_real[4] > 0.0 && model_real[4] <= 1.0))
-      fail_input("checkpoint safety = ", model_real[4], " is not allowed: it lies in (0, 1]");
-    for (int k : {5, 6, 7, 8, 9, 10, 11})
-      require_non_negative("checkpoint model value", model_real[k]);
-  };
-  check_model();
+  require_positive("checkpoint thickness", model_real[0]);
+  require_finite("checkpoint gravity x", model_real[1]);
+  require_finite("checkpoint gravity y", model_real[2]);
+  if (!(model_real[3] >= 0.0 && model_real[3] < 1.0))
+    fail_input("checkpoint damping = ", model_real[3], " is not allowed: it lies in [0, 1)");
+  if (!(model_real[4] > 0.0 && model_real[4] <= 1.0))
+    fail_input("checkpoint safety = ", model_real[4], " is not allowed: it lies in (0, 1]");
+  for (int k : {5, 6, 7, 8, 9, 10, 11})
+    require_non_negative("checkpoint model value", model_real[k]);
   for (long w = 0; w < n_walls; ++w) {
     const Real active = wall_rows[kWallCols * w + 10];
     if (!(active >= 0.0 && active <= static_cast<Real>(n)))

@@ -22,11 +22,15 @@ from pathlib import Path
 import gbmpp
 
 
-def _positive(text: str) -> float:
+def _float(text: str) -> float:
     try:
-        value = float(text)
+        return float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+
+
+def _positive(text: str) -> float:
+    value = _float(text)
     if not value > 0:
         raise argparse.ArgumentTypeError(f"{text!r} is not allowed: it must be > 0")
     return value
@@ -40,10 +44,7 @@ def _fraction(text: str) -> float:
 
 
 def _unit(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    value = _float(text)
     if not 0.0 <= value < 1.0:
         raise argparse.ArgumentTypeError(f"{text!r} is not allowed: it must lie in [0, 1)")
     return value

@@ -16,22 +16,17 @@ import numpy as np
 from scipy.spatial import cKDTree
 from tqdm import tqdm
 
-from gbmpp.simulation import Simulation
+from gbmpp.checks import integer
+from gbmpp.simulation import MAX_THREADS, Simulation
 
 CHUNK = 250  # steps between equilibrium checks
 MIN_CONTACTS = 3  # a disc with fewer is a floater (PFC convention)
-MAX_THREADS = 2**31 - 1  # the engine keeps the thread count in a C int
 
 
 def check_threads(threads: object) -> None:
-    """None (all cores) or an integer in [1, MAX_THREADS]; else a ValueError naming `threads`
-    (the engine's binding would raise an unhelpful TypeError for a too-large integer)."""
-    if threads is None:
-        return
-    if isinstance(threads, bool) or not isinstance(threads, int | np.integer) or not (
-            1 <= threads <= MAX_THREADS):
-        raise ValueError(f"threads = {threads!r} is not allowed: give None (all cores) or an "
-                         f"integer in [1, {MAX_THREADS}]")
+    """None (all cores) or an integer in [1, MAX_THREADS]; else a ValueError naming `threads`."""
+    if threads is not None:
+        integer("threads", threads, 1, MAX_THREADS)
 
 
 @dataclass
