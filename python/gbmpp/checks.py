@@ -5,6 +5,8 @@ pybind's own TypeError, OverflowError or a silent truncation)."""
 from __future__ import annotations
 
 import numbers
+import tomllib
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -68,3 +70,27 @@ def _is_int(value: Any) -> bool:
         return np.asarray(value).dtype.kind in "iu"
     except (TypeError, ValueError):
         return False
+
+
+def read_toml(path: str | Path, kind: str) -> dict[str, Any]:
+    """The table in a TOML file; a missing, non-UTF-8 or malformed file gives a ValueError
+    naming the file (`kind`: "sweep file", "targets file", ...)."""
+    p = Path(path)
+    try:
+        return tomllib.loads(p.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ValueError(f"{kind} {p} does not exist") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
+        raise ValueError(f"{kind} {p} is not valid TOML: {err}") from None
+    except OSError as err:  # a directory, no permission, ...
+        raise ValueError(f"{kind} {p} cannot be read: {err.strerror or err}") from None
+
+
+def seed_list(where: str, name: str, value: Any) -> list[int]:
+    """A non-empty list of distinct integers >= 0 (seeds), else a ValueError naming it."""
+    if not (isinstance(value, list) and value and all(
+            isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in value)):
+        raise ValueError(f"{where}: {name} = {value!r} is not allowed: a list of integers >= 0")
+    if len(set(value)) != len(value):
+        raise ValueError(f"{where}: {name} = {value} repeats a value")
+    return list(value)

@@ -1,5 +1,5 @@
 """Command-line entry point ``gbmpp``: ``ucs``, ``brazilian``, ``biaxial``, ``specimen``,
-``resume``, ``report``, ``demo``.
+``resume``, ``report``, ``demo``, ``sweep``, ``calibrate`` (the last two in gbmpp.cli_studies).
 
 Errors in arguments or rock files print one clear line and exit with status 2 (usage) or 1
 (bad value, failed run); no traceback. A test checkpoints to OUT/checkpoint.h5 every
@@ -148,6 +148,9 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("report", help="re-draw report.png from a test's output directory")
     p.add_argument("dir", type=Path)
     sub.add_parser("demo", help="the LdB granite UCS test (make demo)")
+    from gbmpp import cli_studies
+
+    cli_studies.add_parsers(sub, _threads)
     return ap
 
 
@@ -242,6 +245,10 @@ def _watch(run: Callable[[object], object], out: Path, every_s: float, command: 
 
 
 def _run(args: argparse.Namespace) -> int:
+    from gbmpp import cli_studies
+
+    if args.command in cli_studies.COMMANDS:
+        return cli_studies.run(args)
     if args.command == "demo":
         from gbmpp import demo
 

@@ -1,6 +1,6 @@
 """``make demo``: the Lac du Bonnet granite UCS test with its report.
 
-Builds a 50 × 100 mm LdB specimen (about 10,000 discs, 1,300 grains; preset before calibration),
+Builds a 50 × 100 mm LdB specimen (about 10,000 discs, 1,300 grains; the calibrated preset),
 loads it between frictionless platens at the UCS defaults (2/s, timestep safety 0.95, damping
 0.3: within 2 % of a 0.25/s reference) to 80 % post-peak, and writes out/demo/: the
 specimen picture, summary.json, results.h5, history.csv, cracks.csv, report.png and vtk/.
@@ -54,8 +54,9 @@ def main(argv: list[str] | None = None) -> None:
     for w in caught:
         print(f"  warning: {w.message}")
     print(f"wrote {args.out}/specimen.png, report.png, summary.json, results.h5, history.csv, "
-          f"cracks.csv, vtk/ ({t2 - t0:.0f} s in all). The preset is not calibrated yet "
-          "(issue 8).")
+          f"cracks.csv, vtk/ ({t2 - t0:.0f} s in all). LdB laboratory: UCS 200 ± 22 MPa, "
+          "E 69 ± 6 GPa, ν 0.26 ± 0.06, σci/σc 0.39–0.47, σcd/σc 0.70–0.80 (five seeds against "
+          "them: docs/validation.md).")
 
 
 if __name__ == "__main__":

@@ -16,12 +16,14 @@ polygons also share out the voids (porosity n) of the grain packing.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 from scipy.spatial import ConvexHull
 
 from gbmpp.geometry import Outline, clip_convex, polygon_area
 from gbmpp.packing import pack_box
+from gbmpp.packing_cache import cached_packing, packing_key
 from gbmpp.rocks import Rock
 
 METHODS = ("voids", "laguerre")
@@ -181,8 +183,12 @@ def _in_triangles(p: np.ndarray, a: np.ndarray, b: np.ndarray, c: np.ndarray) ->
 
 
 def build_grains(rock: Rock, outline: Outline, *, seed: int, method: str = "voids",
-                 progress: bool = False) -> GrainStructure:
-    """Grain polygons over `outline` for `rock`; deterministic for a seed."""
+                 progress: bool = False, threads: int | None = None,
+                 packing_cache: str | Path | None = None) -> GrainStructure:
+    """Grain polygons over `outline` for `rock`; deterministic for a seed. threads: for the
+    grain-disc packing (default all cores; a process-pool worker must pass its share, or its
+    OpenMP threads oversubscribe the cores: 10x slower steps measured). packing_cache: a folder
+    for the grain-disc packing (gbmpp.packing_cache), the same structure with or without it."""
     if method not in METHODS:
         raise ValueError(f"grain method = {method!r} is not allowed: use one of {METHODS}")
     d_max = max(m.grain_size.d_max for m in rock.minerals)
@@ -190,10 +196,13 @@ def build_grains(rock: Rock, outline: Outline, *, seed: int, method: str = "void
     width, height = outline.width + 2 * pad, outline.height + 2 * pad
     rng = np.random.default_rng(seed)
     radii, minerals = grain_disc_radii(rock, width * height, rng)
-    packing = pack_box(width, height, radii, seed=int(rng.integers(2**31)),
-                       emod=rock.contact.emod, kratio=rock.contact.kratio, density=2650.0,
-                       isotropic_stress=rock.isotropic_stress, stress_tolerance=0.3,
-                       progress=progress, label="grain packing")  # only its geometry is used
+    inputs = {"seed": int(rng.integers(2**31)), "emod": rock.contact.emod,
+              "kratio": rock.contact.kratio, "density": 2650.0,
+              "isotropic_stress": rock.isotropic_stress, "stress_tolerance": 0.3}
+    key = packing_key(radii, width=width, height=height, **inputs)
+    packing = cached_packing(packing_cache, key, lambda: pack_box(  # only its geometry is used
+        width, height, radii, **inputs, threads=threads, progress=progress,
+        label="grain packing"))
     x = packing.positions - pad  # outline coordinates
     r = packing.radii
     tri, centres = _power_triangulation(x, r)

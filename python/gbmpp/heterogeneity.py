@@ -12,6 +12,7 @@ Notation: minerals i with area fractions φᵢ, mean grain sizes d̄ᵢ and stan
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -72,3 +73,36 @@ def realised_heterogeneity(diameters: np.ndarray, minerals: np.ndarray, fraction
     out["H_direct"] = float(diameters.std() / diameters.mean())
     out["mean_grain_size_direct_m"] = float(diameters.mean())
     return out
+
+
+def grain_size_level(rock, contrast: float, spread: float, mean: float | None = None):
+    """The rock with its minerals' grain sizes re-drawn at one heterogeneity level, the rock
+    mean grain size d̄ held (the base rock's unless `mean` is given, m):
+
+    - contrast c ≥ 0 scales the between-mineral differences of the means, in logarithms:
+      d̄ᵢ = k·d̄·(d̄ᵢ⁰/d̄)^c with k set so that the mixture's d̄ is the one held (c = 0: every
+      mineral mean equal to d̄; c = 1: the base rock's ratios);
+    - spread h in [0, 1) is each mineral's relative half-width: uniform on d̄ᵢ(1 ± h)
+      (h = 0: one size per mineral).
+
+    The area fractions, densities and micro-parameters stay. Raises ValueError when a mean
+    falls below the rock's smallest allowed grain (one disc diameter)."""
+    import dataclasses
+
+    from gbmpp.rocks import GrainSize
+
+    if not (math.isfinite(contrast) and contrast >= 0):
+        raise ValueError(f"contrast = {contrast!r} is not allowed: it must be a finite number >= 0")
+    if not (math.isfinite(spread) and 0 <= spread < 1):
+        raise ValueError(f"spread = {spread!r} is not allowed: it must lie in [0, 1)")
+    if mean is not None and not (math.isfinite(mean) and mean > 0):
+        raise ValueError(f"mean = {mean!r} is not allowed: it must be a finite length > 0 m")
+    phi = [m.fraction for m in rock.minerals]
+    base = np.array([m.grain_size.mean for m in rock.minerals])
+    d_bar = mean_grain_size(phi, base) if mean is None else float(mean)
+    means = d_bar * (base / mean_grain_size(phi, base)) ** contrast
+    means *= d_bar / mean_grain_size(phi, means)  # d̄ is homogeneous of degree 1 in the means
+    minerals = tuple(dataclasses.replace(m, grain_size=GrainSize(float(mu) * (1 - spread),
+                                                                 float(mu) * (1 + spread)))
+                     for m, mu in zip(rock.minerals, means, strict=True))
+    return dataclasses.replace(rock, minerals=minerals)

@@ -17,6 +17,7 @@ from gbmpp.geometry import Outline, containing_polygon
 from gbmpp.grains import METHODS, GrainStructure, build_grains
 from gbmpp.heterogeneity import design_heterogeneity, realised_heterogeneity
 from gbmpp.packing import Packing, check_threads, pack_box, uniform_radii
+from gbmpp.packing_cache import cached_packing, packing_key
 from gbmpp.rocks import Rock
 from gbmpp.simulation import Simulation
 
@@ -152,9 +153,14 @@ def joint_normals(grains: GrainStructure, ga: np.ndarray, gb: np.ndarray, xa: np
 def make_specimen(rock: Rock, *, shape: str = "rectangle", width: float = 0.05,
                   height: float = 0.10, diameter: float = 0.05, seed: int = 1,
                   grain_method: str = "voids", threads: int | None = None,
-                  progress: bool = False) -> Specimen:
+                  progress: bool = False, packing_cache: str | Path | None = None) -> Specimen:
     """Build a GBM specimen of `rock`: a rectangle width × height (UCS, biaxial) or a disc of
-    `diameter` (Brazilian), in m. Deterministic for a seed."""
+    `diameter` (Brazilian), in m. Deterministic for a seed.
+
+    packing_cache: a folder where the fine packing and the grain-disc packing are kept and looked
+    up (gbmpp.packing_cache): specimens that differ only in micro-parameters share both, and
+    those that differ in grain sizes share the fine one. The specimen is the same with or
+    without it."""
     if not isinstance(rock, Rock):
         raise ValueError(f"rock = {rock!r} is not allowed: give a gbmpp.Rock (e.g. "
                          "gbmpp.rocks.get('ldb-granite'))")
@@ -183,17 +189,20 @@ def make_specimen(rock: Rock, *, shape: str = "rectangle", width: float = 0.05,
 
     # fine packing (the specimen's discs), then the disc cut for a Brazilian specimen
     radii = uniform_radii(box_w * box_h, rock.porosity, rock.radius_min, rock.radius_max, rng)
-    packing = pack_box(box_w, box_h, radii, seed=int(rng.integers(2**31)), emod=rock.contact.emod,
-                       kratio=rock.contact.kratio, density=2650.0,
-                       isotropic_stress=rock.isotropic_stress, threads=threads,
-                       progress=progress, label="specimen packing")
+    inputs = {"seed": int(rng.integers(2**31)), "emod": rock.contact.emod,
+              "kratio": rock.contact.kratio, "density": 2650.0,
+              "isotropic_stress": rock.isotropic_stress}
+    key = packing_key(radii, width=box_w, height=box_h, **inputs)
+    packing = cached_packing(packing_cache, key, lambda: pack_box(
+        box_w, box_h, radii, **inputs, threads=threads, progress=progress,
+        label="specimen packing"))
     pos, rad = packing.positions, packing.radii
     if shape == "disc":
         keep = outline.contains(pos)
         pos, rad = pos[keep], rad[keep]
 
     grains = build_grains(rock, outline, seed=int(rng.integers(2**31)), method=grain_method,
-                          progress=progress)
+                          progress=progress, threads=threads, packing_cache=packing_cache)
     owner = containing_polygon(pos, grains.polygons)
     lost = np.flatnonzero(owner < 0)
     if len(lost):  # on the outline's edge, outside every clipped polygon: the nearest seed

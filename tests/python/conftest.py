@@ -48,14 +48,22 @@ def box_packing() -> gbmpp.Simulation:
 
 def small_rock():
     """LdB granite at a coarser resolution, for fast specimen tests: discs of 0.4–0.66 mm and
-    grains of 2–5 mm (so every grain holds several discs)."""
+    grains of 2–5 mm (so every grain holds several discs), with the uncalibrated micro-parameters
+    of Potyondy & Cundall's BPM (pb 157 MPa, joints half of it): the mechanics tests stay
+    independent of the preset's calibration, and a UCS of it peaks at ~100 MPa in few steps."""
     import dataclasses
 
     from gbmpp import rocks
+    from gbmpp.bonds import ParallelBond
+    from gbmpp.joints import SmoothJoint
     from gbmpp.rocks import GrainSize
 
     rock = rocks.ldb_granite()
+    bond = ParallelBond(pb_emod=62e9, pb_kratio=2.5, pb_ten=157e6, pb_coh=157e6, pb_fa=0.0)
+    sj_kn = 62e9 / (2 * 0.27e-3 * (1 + 1.66) / 2)
+    joint = SmoothJoint(sj_kn=sj_kn, sj_ks=sj_kn / 2.5, sj_fric=0.5, sj_da=0.0, sj_ten=78.5e6,
+                        sj_coh=78.5e6, sj_fa=0.0)
     sizes = [(2.0e-3, 4.0e-3), (3.0e-3, 5.0e-3), (2.5e-3, 4.5e-3), (1.6e-3, 2.4e-3)]
-    minerals = tuple(dataclasses.replace(m, grain_size=GrainSize(*s))
+    minerals = tuple(dataclasses.replace(m, grain_size=GrainSize(*s), bond=bond)
                      for m, s in zip(rock.minerals, sizes, strict=True))
-    return dataclasses.replace(rock, minerals=minerals, radius_min=0.4e-3)
+    return dataclasses.replace(rock, minerals=minerals, radius_min=0.4e-3, joint=joint)

@@ -6,7 +6,12 @@ import numpy as np
 import pytest
 
 from gbmpp import rocks
-from gbmpp.heterogeneity import design_heterogeneity, heterogeneity, mean_grain_size
+from gbmpp.heterogeneity import (
+    design_heterogeneity,
+    grain_size_level,
+    heterogeneity,
+    mean_grain_size,
+)
 
 MM = 1e-3
 
@@ -57,3 +62,42 @@ def test_law_of_total_variance_against_sampling():
     # 400,000 grains: the sampling error of the CV is ~0.1 %
     assert sample.std() / sample.mean() == pytest.approx(h["H"], rel=0.01)
     assert sample.mean() == pytest.approx(h["mean_grain_size_m"], rel=0.01)
+
+
+def test_grain_size_levels_hold_the_rock_mean():
+    rock = rocks.ldb_granite()
+    phi = [m.fraction for m in rock.minerals]
+    base = [m.grain_size.mean for m in rock.minerals]
+    d_bar = mean_grain_size(phi, base)
+    hs = []
+    for c, h in [(0.0, 0.1), (0.0, 0.4), (0.75, 0.45), (1.25, 0.6), (1.5, 0.8)]:
+        level = grain_size_level(rock, c, h)
+        means = [m.grain_size.mean for m in level.minerals]
+        # d̄ is homogeneous of degree 1 in the means: one rescale holds it to round-off
+        assert mean_grain_size(phi, means) == pytest.approx(d_bar, rel=1e-12)
+        for m in level.minerals:
+            assert m.grain_size.d_min == pytest.approx(m.grain_size.mean * (1 - h), rel=1e-12)
+        if c == 0.0:
+            assert np.ptp(means) < 1e-15 and design_heterogeneity(level)["H_m"] < 1e-12
+        hs.append(design_heterogeneity(level)["H"])
+        assert [m.fraction for m in level.minerals] == phi
+        assert [m.bond for m in level.minerals] == [m.bond for m in rock.minerals]
+    assert np.all(np.diff(hs) > 0)  # the study's levels rise in H
+    # contrast 1 keeps the base rock's mean ratios; spread 0 is one size per mineral
+    same = grain_size_level(rock, 1.0, 0.0)
+    assert [m.grain_size.mean for m in same.minerals] == pytest.approx(base, rel=1e-12)
+    assert design_heterogeneity(grain_size_level(rock, 0.0, 0.0))["H"] == pytest.approx(0.0,
+                                                                                     abs=1e-12)
+
+
+@pytest.mark.parametrize(("c", "h", "mean", "match"), [
+    (-1.0, 0.2, None, r"contrast = -1.0 is not allowed"),
+    (1.0, 1.0, None, r"spread = 1.0 is not allowed"),
+    (float("nan"), 0.2, None, r"contrast = nan is not allowed"),
+    (1.0, 0.2, -1e-3, r"mean = -0.001 is not allowed"),
+    # grains of 0.5 mm hold no 0.27–0.45 mm disc: the rock refuses them
+    (1.0, 0.2, 0.5e-3, r"grain size of quartz .* is not allowed"),
+])
+def test_grain_size_level_bad_input(c, h, mean, match):
+    with pytest.raises(ValueError, match=match):
+        grain_size_level(rocks.ldb_granite(), c, h, mean)

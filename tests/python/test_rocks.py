@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import re
 
 import pytest
 
@@ -15,9 +16,18 @@ def test_ldb_preset_is_valid_and_sourced():
     assert [m.name for m in rock.minerals] == ["quartz", "k-feldspar", "plagioclase", "biotite"]
     assert [m.fraction for m in rock.minerals] == [0.31, 0.27, 0.38, 0.04]
     assert sum(m.fraction for m in rock.minerals) == pytest.approx(1.0, abs=1e-12)
-    for key in ("fractions", "grain_size", "density", "radius", "contact", "bond", "joint"):
+    for key in ("fractions", "grain_size", "density", "radius", "contact", "bond", "joint",
+                "calibration"):
         assert rock.notes[key]  # every number says where it came from
-    assert "assumed" in rock.notes["grain_size"] and "assumed" in rock.notes["joint"]
+    assert "assumed" in rock.notes["grain_size"]
+    assert "calibrated" in rock.notes["bond"] and "calibrated" in rock.notes["joint"]
+    # intragrain stiffness in proportion to the mineral moduli the note cites (to its rounding)
+    moduli = {"quartz": 95.6, "k-feldspar": 66.6, "plagioclase": 80.0, "biotite": 33.8}
+    for m in rock.minerals:
+        ratio = m.bond.pb_emod / rock.minerals[0].bond.pb_emod
+        assert ratio == pytest.approx(moduli[m.name] / moduli["quartz"], rel=2e-3), m.name
+    mean = sum(m.fraction * m.bond.pb_emod for m in rock.minerals)
+    assert mean == pytest.approx(71.3e9, rel=1e-3)  # the note's area-weighted mean
     assert rocks.get("ldb-granite") == rock
 
 
@@ -91,8 +101,7 @@ def test_bad_rock_files(tmp_path):
     (tmp_path / "nokey.toml").write_text(text.replace("radius_min =", "# radius_min ="))
     with pytest.raises(ValueError, match=r"missing key\(s\) \['radius_min'\]"):
         rocks.load_rock(tmp_path / "nokey.toml")
-    (tmp_path / "neg.toml").write_text(text.replace("pb_ten = 157000000.0",
-                                                    "pb_ten = -1.0", 1))
+    (tmp_path / "neg.toml").write_text(re.sub(r"pb_ten = \S+", "pb_ten = -1.0", text, count=1))
     with pytest.raises(ValueError, match=r"minerals\[0\]\.bond"):
         rocks.load_rock(tmp_path / "neg.toml")
     (tmp_path / "type.toml").write_text(text.replace("porosity = 0.16", "porosity = 'high'"))

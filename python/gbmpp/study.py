@@ -1,0 +1,269 @@
+"""A sweep file (`gbmpp sweep FILE.toml`): a base rock, seeds, tests and cases; each case is the
+rock at one grain-size heterogeneity level (gbmpp.heterogeneity.grain_size_level). Every
+(case, seed, test) is one task. The summary holds per-case means and standard deviations over
+the seeds and straight-line fits of each quantity against the realised H.
+
+    rock = "ldb-granite"      # a preset or a rock .toml (relative to this file)
+    seeds = [1, 2, 3, 4, 5]
+    tests = ["ucs"]           # ucs, brazilian, biaxial
+    retries = 1
+    [specimen]                # m
+    width = 0.05
+    height = 0.10
+    [ucs]                     # keyword arguments of the protocol (SI units)
+    strain_rate = 2.0
+    [[cases]]
+    name = "equal-means"
+    contrast = 0.0            # between-mineral contrast of the means (0: all equal)
+    spread = 0.3              # relative half-width of each mineral's sizes
+    mean = 2.2e-3             # optional: the mixture's d̄ to hold, m (default the base rock's)
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gbmpp import rocks
+from gbmpp.checks import read_toml, seed_list
+from gbmpp.heterogeneity import design_heterogeneity, grain_size_level
+from gbmpp.rocks import Rock
+from gbmpp.sweep import TESTS, Task, group_stats
+
+# quantities summarised per case (the row columns of gbmpp.sweep.result_row)
+STUDY_COLUMNS = ("H", "mean_grain_size_m", "peak_stress_pa", "youngs_modulus_pa",
+                 "poisson_ratio", "ci_lsr_pa", "ci_cvs_pa", "ci_crack_fraction_pa", "cd_pa",
+                 "tensile_strength_pa", "cracks_at_peak_intragrain",
+                 "cracks_at_peak_grain_boundary", "cracks_intragrain", "cracks_grain_boundary")
+FITTED = ("ci_lsr_pa", "cd_pa", "peak_stress_pa", "youngs_modulus_pa", "tensile_strength_pa")
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str
+    rock: Rock
+    labels: Mapping[str, Any] = field(default_factory=dict)
+
+
+@dataclass
+class SweepSpec:
+    rock: Rock
+    cases: list[Case]
+    seeds: list[int]
+    tests: list[str]
+    size: dict[str, float]
+    params: dict[str, dict[str, Any]]
+    retries: int = 1
+
+    def tasks(self) -> list[Task]:
+        out = []
+        for case in self.cases:
+            d = case.rock.to_dict()
+            for seed in self.seeds:
+                for test in self.tests:
+                    out.append(Task(f"{case.name}/{test}/{seed}", d, test, seed, self.size,
+                                    self.params.get(test, {}),
+                                    {"case": case.name, **dict(case.labels)}))
+        return out
+
+
+def _level(source: str, k: int, entry: Any, base: Rock) -> Case:
+    where = f"{source} cases[{k}]"
+    if not isinstance(entry, Mapping):
+        raise ValueError(f"{where} must be a table ([[cases]])")
+    unknown = sorted(set(entry) - {"name", "contrast", "spread", "mean"})
+    if unknown:
+        raise ValueError(f"{where}: unknown key(s) {unknown}; allowed: name, contrast, spread, "
+                         "mean")
+    name = entry.get("name", f"case{k}")
+    if not (isinstance(name, str) and name and "/" not in name):
+        raise ValueError(f"{where}: name = {name!r} is not allowed: a non-empty string without /")
+    labels: dict[str, Any] = {}
+    rock = base
+    if {"contrast", "spread", "mean"} & set(entry):
+        c = entry.get("contrast", 1.0)
+        h = entry.get("spread", 0.0)
+        mean = entry.get("mean")
+        for key, v in (("contrast", c), ("spread", h), ("mean", 1.0 if mean is None else mean)):
+            if isinstance(v, bool) or not isinstance(v, int | float):
+                raise ValueError(f"{where}: {key} = {v!r} is not allowed: it must be a number")
+        try:
+            rock = grain_size_level(base, float(c), float(h),
+                                    None if mean is None else float(mean))
+        except ValueError as err:
+            raise ValueError(f"{where}: {err}") from None
+        labels = {"contrast": float(c), "spread": float(h)}
+        if mean is not None:
+            labels["mean_design_m"] = float(mean)
+    labels["H_design"] = design_heterogeneity(rock)["H"]
+    return Case(name, rock, labels)
+
+
+def load_sweep(path: str | Path) -> SweepSpec:
+    return sweep_from_dict(read_toml(path, "sweep file"), str(path), Path(path).parent)
+
+
+def sweep_from_dict(data: Mapping[str, Any], source: str = "sweep",
+                    folder: Path | None = None) -> SweepSpec:
+    allowed = {"rock", "seeds", "tests", "retries", "specimen", "cases", *TESTS}
+    unknown = sorted(set(data) - allowed)
+    if unknown:
+        raise ValueError(f"{source}: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
+    ref = data.get("rock", "ldb-granite")
+    if not isinstance(ref, str):
+        raise ValueError(f"{source}: rock = {ref!r} is not allowed: a preset name or a .toml path")
+    if ref not in rocks.PRESETS and folder is not None and not Path(ref).is_absolute():
+        ref = str(folder / ref)
+    base = rocks.get(ref)
+    seeds = seed_list(source, "seeds", data.get("seeds", [1, 2, 3, 4, 5]))
+    tests = data.get("tests", ["ucs"])
+    if not (isinstance(tests, list) and tests and all(t in TESTS for t in tests)):
+        raise ValueError(f"{source}: tests = {tests!r} is not allowed: a list from {TESTS}")
+    retries = data.get("retries", 1)
+    if isinstance(retries, bool) or not isinstance(retries, int) or not 0 <= retries <= 10:
+        raise ValueError(f"{source}: retries = {retries!r} is not allowed: an integer in [0, 10]")
+    size = data.get("specimen", {})
+    if not isinstance(size, Mapping) or set(size) - {"width", "height", "diameter"}:
+        raise ValueError(f"{source}: [specimen] takes width, height and diameter (m)")
+    for k, v in size.items():
+        if isinstance(v, bool) or not isinstance(v, int | float) or not (
+                math.isfinite(v) and v > 0):
+            raise ValueError(f"{source}: specimen.{k} = {v!r} is not allowed: a length > 0 m")
+    params = {}
+    for t in TESTS:
+        table = data.get(t, {})
+        if not isinstance(table, Mapping):
+            raise ValueError(f"{source}: [{t}] must be a table of protocol arguments")
+        params[t] = dict(table)
+    if "biaxial" in tests and "confinement" not in params["biaxial"]:
+        raise ValueError(f"{source}: a biaxial sweep needs [biaxial] confinement = ... (Pa)")
+    raw = data.get("cases", [{"name": "base"}])
+    if not isinstance(raw, list) or not raw:
+        raise ValueError(f"{source}: cases must be a non-empty array of tables ([[cases]])")
+    cases = [_level(source, k, e, base) for k, e in enumerate(raw)]
+    names = [c.name for c in cases]
+    if len(set(names)) != len(names):
+        raise ValueError(f"{source}: case names must be unique, got {names}")
+    return SweepSpec(base, cases, seeds, list(tests), {k: float(v) for k, v in size.items()},
+                     params, retries)
+
+
+def fit_line(x: Sequence[float], y: Sequence[float]) -> dict[str, float]:
+    """Least-squares y = a + b·x over finite pairs: a, b, r² and the slope's standard error."""
+    xa, ya = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    ok = np.isfinite(xa) & np.isfinite(ya)
+    xa, ya = xa[ok], ya[ok]
+    n = len(xa)
+    if n < 3 or np.ptp(xa) == 0:
+        return {"n": n, "intercept": math.nan, "slope": math.nan, "r2": math.nan,
+                "slope_se": math.nan}
+    b, a = np.polyfit(xa, ya, 1)
+    res = ya - (a + b * xa)
+    ss_tot = float(np.sum((ya - ya.mean()) ** 2))
+    r2 = 1.0 - float(np.sum(res**2)) / ss_tot if ss_tot > 0 else math.nan
+    se = math.sqrt(float(np.sum(res**2)) / (n - 2) / float(np.sum((xa - xa.mean()) ** 2)))
+    return {"n": n, "intercept": float(a), "slope": float(b), "r2": r2, "slope_se": se}
+
+
+def summarise(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    """Per test: per-case statistics over the seeds and fits of every FITTED quantity against the
+    realised H (each ok row one point); and the failed tasks."""
+    tests: dict[str, Any] = {}
+    for test in dict.fromkeys(r["test"] for r in rows):
+        mine = [r for r in rows if r["test"] == test]
+        ok = [r for r in mine if r.get("status") == "ok"]
+        tests[test] = {
+            "cases": group_stats(mine, "case", STUDY_COLUMNS),
+            "fits_vs_H": {q: fit_line([r["H"] for r in ok], [r.get(q, math.nan) for r in ok])
+                          for q in FITTED},
+        }
+    failed = [{"name": r["name"], "error": r.get("error", "")} for r in rows
+              if r.get("status") != "ok"]
+    return {"tests": tests, "failed": failed, "n_rows": len(rows)}
+
+
+def plot_study(summary: Mapping[str, Any], path: str | Path) -> Path:
+    """σci, σcd, σc (and E) against H with seed error bars and the fitted lines; crack counts
+    at peak by family. `summary`: one test's entry of summarise()["tests"] (the UCS one)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    cases = summary["cases"]
+    h = np.array([c["H"] for c in cases])
+    hs = np.array([c["H_sd"] for c in cases])
+    fig, ax = plt.subplots(1, 3, figsize=(13, 4))
+    for q, label, colour in (("peak_stress_pa", "σc", "k"), ("cd_pa", "σcd", "tab:red"),
+                             ("ci_lsr_pa", "σci (LSR)", "tab:blue")):
+        y = np.array([c[q] for c in cases]) / 1e6
+        ys = np.array([c[f"{q}_sd"] for c in cases]) / 1e6
+        ax[0].errorbar(h, y, yerr=ys, xerr=hs, fmt="o", color=colour, capsize=3, label=label)
+        f = summary["fits_vs_H"].get(q)
+        if f and math.isfinite(f["slope"]):
+            xx = np.linspace(h.min(), h.max(), 2)
+            ax[0].plot(xx, (f["intercept"] + f["slope"] * xx) / 1e6, "--", color=colour, lw=1)
+    ax[0].set(xlabel="H (realised)", ylabel="stress, MPa", title="thresholds and strength")
+    ax[0].legend()
+    y = np.array([c["youngs_modulus_pa"] for c in cases]) / 1e9
+    ys = np.array([c["youngs_modulus_pa_sd"] for c in cases]) / 1e9
+    ax[1].errorbar(h, y, yerr=ys, xerr=hs, fmt="s", color="tab:green", capsize=3)
+    ax[1].set(xlabel="H (realised)", ylabel="E, GPa", title="Young's modulus")
+    for q, label, colour in (("cracks_at_peak_intragrain", "intragrain", "tab:orange"),
+                             ("cracks_at_peak_grain_boundary", "grain boundary", "tab:purple")):
+        y = np.array([c[q] for c in cases])
+        ys = np.array([c[f"{q}_sd"] for c in cases])
+        ax[2].errorbar(h, y, yerr=ys, xerr=hs, fmt="o", color=colour, capsize=3, label=label)
+    ax[2].set(xlabel="H (realised)", ylabel="cracks at peak", title="cracks by family")
+    ax[2].legend()
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+# (column, header, scale) of the markdown tables
+_MD_UCS = (("H", "H (realised)", 1.0), ("peak_stress_pa", "σc, MPa", 1e6),
+           ("ci_lsr_pa", "σci LSR, MPa", 1e6), ("cd_pa", "σcd, MPa", 1e6),
+           ("youngs_modulus_pa", "E, GPa", 1e9), ("poisson_ratio", "ν", 1.0),
+           ("cracks_at_peak_intragrain", "intragrain cracks at peak", 1.0),
+           ("cracks_at_peak_grain_boundary", "grain-boundary cracks at peak", 1.0))
+_MD_BTS = (("H", "H (realised)", 1.0), ("tensile_strength_pa", "BTS, MPa", 1e6),
+           ("cracks_grain_boundary", "grain-boundary cracks", 1.0))
+
+
+def _cell(entry: Mapping[str, Any], col: str, scale: float) -> str:
+    mean, sd = entry.get(col, math.nan) / scale, entry.get(f"{col}_sd", math.nan) / scale
+    digits = 3 if scale == 1.0 and abs(mean) < 10 else 1
+    return f"{mean:.{digits}f} ± {sd:.{digits}f}" if math.isfinite(sd) else f"{mean:.{digits}f}"
+
+
+def markdown(summary: Mapping[str, Any]) -> str:
+    """Per-case tables (mean ± sample standard deviation over the seeds) and the fits against
+    H, as markdown."""
+    lines: list[str] = []
+    for test, entry in summary["tests"].items():
+        cols = _MD_UCS if test != "brazilian" else _MD_BTS
+        lines += [f"**{test}**", "", "| case | n | " + " | ".join(c[1] for c in cols) + " |",
+                  "|---" * (len(cols) + 2) + "|"]
+        for c in entry["cases"]:
+            lines.append(f"| {c['case']} | {c['n']} | "
+                         + " | ".join(_cell(c, col, sc) for col, _, sc in cols) + " |")
+        lines += ["", "| fit against H | intercept | slope | slope s.e. | r² | n |",
+                  "|---|---|---|---|---|---|"]
+        for q, f in entry["fits_vs_H"].items():
+            if math.isfinite(f["slope"]):
+                sc = 1e9 if q == "youngs_modulus_pa" else 1e6
+                unit = "GPa" if sc == 1e9 else "MPa"
+                lines.append(f"| {q} ({unit}) | {f['intercept'] / sc:.1f} | {f['slope'] / sc:.1f}"
+                             f" | {f['slope_se'] / sc:.1f} | {f['r2']:.2f} | {f['n']} |")
+        lines.append("")
+    for f in summary["failed"]:
+        lines.append(f"- failed: {f['name']}: {f['error']}")
+    return "\n".join(lines) + "\n"

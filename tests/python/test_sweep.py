@@ -1,0 +1,188 @@
+"""Sweeps: one row per task in task order, failures reported (never dropped), retries, the same
+rows from a local pool, a Dask cluster and in-process; the packing cache; sweep files."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import small_rock
+
+from gbmpp import make_specimen
+from gbmpp.cli import main
+from gbmpp.packing_cache import cached_packing
+from gbmpp.rocks import GrainSize
+from gbmpp.study import fit_line, load_sweep, sweep_from_dict
+from gbmpp.sweep import Task, run_dask, run_local, run_task
+
+SIZE = {"width": 0.012, "height": 0.024}  # ~270 discs of the tiny rock: a UCS in ~2 s
+FAST = {"strain_rate": 4.0}
+
+
+def tiny_rock():
+    """The small rock with 0.4 mm discs in grains of 1.4–2.8 mm: a specimen of 12 × 24 mm."""
+    sizes = [(1.4e-3, 2.2e-3), (1.8e-3, 2.8e-3), (1.6e-3, 2.5e-3), (1.4e-3, 1.8e-3)]
+    rock = small_rock()
+    return dataclasses.replace(rock, minerals=tuple(
+        dataclasses.replace(m, grain_size=GrainSize(*s))
+        for m, s in zip(rock.minerals, sizes, strict=True)))
+
+
+def _tasks() -> list[Task]:
+    rock = tiny_rock().to_dict()
+    ok = [Task(f"t{s}", rock, "ucs", s, SIZE, FAST, {"case": "a"}) for s in (1, 2)]
+    bad = Task("bad", rock, "ucs", 3, SIZE, {"strain_rate": -1.0}, {"case": "a"})
+    return [ok[0], bad, ok[1]]
+
+
+def _same(a: dict, b: dict) -> bool:
+    keys = set(a) - {"wall_time_s", "error"}
+    return keys == set(b) - {"wall_time_s", "error"} and all(
+        a[k] == b[k] or (isinstance(a[k], float) and math.isnan(a[k]) and math.isnan(b[k]))
+        for k in keys)
+
+
+@pytest.fixture(scope="module")
+def local_rows(tmp_path_factory):
+    cache = tmp_path_factory.mktemp("packings")
+    return run_local(_tasks(), workers=2, retries=1, packing_cache=cache), cache
+
+
+def test_local_pool_keeps_every_task_in_order(local_rows):
+    rows, _ = local_rows
+    assert [r["name"] for r in rows] == ["t1", "bad", "t2"]
+    assert [r["status"] for r in rows] == ["ok", "failed", "ok"]
+    assert "strain_rate" in rows[1]["error"] and "after 2 tries" in rows[1]["error"]
+    for r in (rows[0], rows[2]):
+        assert r["peak_stress_pa"] > 0 and r["case"] == "a"
+        assert r["cracks_at_peak_intragrain"] + r["cracks_at_peak_grain_boundary"] <= r[
+            "cracks_total"]
+
+
+def test_rows_do_not_depend_on_where_a_task_ran(local_rows):
+    rows, cache = local_rows
+    direct = run_task(_tasks()[2], str(cache), threads=2)  # in-process, 2 threads, cached packing
+    assert _same(direct, rows[2])
+
+
+_CRASH_MARK = "GBMPP_TEST_CRASH_MARK"
+
+
+def crash_once(task: Task, cache: str | None, threads: int) -> dict:
+    """Kills its worker process the first time (a segfault or an OOM kill looks the same to the
+    pool), then runs the task."""
+    mark = Path(os.environ[_CRASH_MARK])
+    if not mark.exists():
+        mark.write_text("crashed")
+        os._exit(1)
+    return run_task(task, cache, threads)
+
+
+def test_a_dead_worker_is_retried_in_a_new_pool(tmp_path, monkeypatch, local_rows):
+    monkeypatch.setenv(_CRASH_MARK, str(tmp_path / "mark"))
+    rows = run_local(_tasks()[:1], workers=1, retries=1, runner=crash_once,
+                     packing_cache=local_rows[1])
+    assert (tmp_path / "mark").exists() and rows[0]["status"] == "ok"
+    assert _same(rows[0], local_rows[0][0])
+    (tmp_path / "mark").unlink()
+    rows = run_local(_tasks()[:1], workers=1, retries=0, runner=crash_once)
+    assert rows[0]["status"] == "failed" and "BrokenProcessPool" in rows[0]["error"]
+
+
+def test_dask_cluster_gives_the_same_table(local_rows):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        seen = []
+        rows = run_dask(_tasks(), cluster.scheduler_address, retries=1,
+                        packing_cache=local_rows[1], on_done=lambda k, r: seen.append(k))
+    assert sorted(seen) == [0, 1, 2]
+    assert [r["status"] for r in rows] == ["ok", "failed", "ok"]
+    assert "strain_rate" in rows[1]["error"]
+    assert _same(rows[0], local_rows[0][0]) and _same(rows[2], local_rows[0][2])
+
+
+def test_packing_cache_gives_the_same_specimen(tmp_path):
+    rock = small_rock()
+    plain = make_specimen(rock, width=0.015, height=0.03, seed=4)
+    first = make_specimen(rock, width=0.015, height=0.03, seed=4, packing_cache=tmp_path)
+    files = sorted(tmp_path.glob("packing-*.npz"))
+    assert len(files) == 2  # the fine packing and the grain-disc packing
+    again = make_specimen(rock, width=0.015, height=0.03, seed=4, packing_cache=tmp_path)
+    for s in (first, again):
+        assert np.array_equal(np.array(s.sim.positions), np.array(plain.sim.positions))
+        assert (s.n_bonds, s.n_joints) == (plain.n_bonds, plain.n_joints)
+    # a different seed is a different packing; a damaged file is computed again
+    make_specimen(rock, width=0.015, height=0.03, seed=5, packing_cache=tmp_path)
+    assert len(list(tmp_path.glob("packing-*.npz"))) == 4
+    files[0].write_bytes(b"not a packing")
+    p = cached_packing(tmp_path, files[0].stem.removeprefix("packing-"), lambda: plain.packing)
+    assert p is plain.packing
+    assert np.array_equal(cached_packing(tmp_path, files[0].stem.removeprefix("packing-"),
+                                         lambda: None).positions, plain.packing.positions)
+
+
+def test_fit_line_closed_form():
+    x = np.array([0.1, 0.2, 0.3, 0.4, 0.5])
+    f = fit_line(x, 200e6 - 80e6 * x)
+    assert f["slope"] == pytest.approx(-80e6, rel=1e-12)
+    assert f["intercept"] == pytest.approx(200e6, rel=1e-12) and f["r2"] == pytest.approx(1.0)
+    assert f["slope_se"] < 1e-3
+    assert math.isnan(fit_line([1.0, 1.0, 1.0], [1.0, 2.0, 3.0])["slope"])
+
+
+@pytest.mark.parametrize(("data", "match"), [
+    ({"seeds": [1, 1]}, r"seeds = \[1, 1\] repeats"),
+    ({"seeds": [-1]}, r"seeds = \[-1\] is not allowed"),
+    ({"tests": ["triaxial"]}, r"tests = \['triaxial'\] is not allowed"),
+    ({"colour": 1}, r"unknown key\(s\) \['colour'\]"),
+    ({"cases": [{"name": "a", "spread": 1.5}]}, r"cases\[0\]: spread = 1.5 is not allowed"),
+    ({"cases": [{"name": "a"}, {"name": "a"}]}, r"case names must be unique"),
+    ({"tests": ["biaxial"]}, r"needs \[biaxial\] confinement"),
+    ({"specimen": {"width": -1}}, r"specimen.width = -1 is not allowed"),
+    ({"rock": "granite"}, r"unknown rock 'granite'"),
+])
+def test_bad_sweep_files(data, match):
+    with pytest.raises(ValueError, match=match):
+        sweep_from_dict(data, "s.toml")
+
+
+def test_cli_sweep_writes_the_table(tmp_path, capsys):
+    tiny_rock().save(tmp_path / "rock.toml")
+    (tmp_path / "s.toml").write_text(
+        'rock = "rock.toml"\nseeds = [1]\n[specimen]\nwidth = 0.012\nheight = 0.024\n'
+        '[ucs]\nstrain_rate = 4.0\n[[cases]]\nname = "equal"\ncontrast = 0.0\nspread = 0.2\n'
+        '[[cases]]\nname = "base"\ncontrast = 1.0\nspread = 0.2\n')
+    spec = load_sweep(tmp_path / "s.toml")
+    assert [c.name for c in spec.cases] == ["equal", "base"]
+    out = tmp_path / "out"
+    assert main(["sweep", str(tmp_path / "s.toml"), "--out", str(out), "--workers", "2",
+                 "--quiet"]) == 0
+    table = (out / "table.csv").read_text().splitlines()
+    assert len(table) == 3 and table[0].startswith("name,test,seed,case")
+    summary = json.loads((out / "summary.json").read_text())
+    assert [c["case"] for c in summary["tests"]["ucs"]["cases"]] == ["equal", "base"]
+    assert summary["failed"] == [] and (out / "study.png").stat().st_size > 0
+    md = (out / "summary.md").read_text()
+    assert "| equal | 1 |" in md and "| base | 1 |" in md
+    assert main(["sweep", str(tmp_path / "missing.toml"), "--out", str(out)]) == 1
+    assert "sweep file" in capsys.readouterr().err
+
+
+def test_example_files_read_and_rise_in_h():
+    examples = Path(__file__).resolve().parents[2] / "examples"
+    study = load_sweep(examples / "heterogeneity.toml")
+    assert len(study.tasks()) == 25 and len(study.cases) >= 5 and len(study.seeds) >= 5
+    h = [c.labels["H_design"] for c in study.cases]
+    assert h == sorted(h) and study.cases[0].labels["contrast"] == 0.0  # equal means first
+    assert len(load_sweep(examples / "ldb-validation.toml").tasks()) == 10
+    from gbmpp.calibration import load_spec
+
+    spec = load_spec(examples / "ldb-targets.toml")
+    assert set(spec.targets) | set(spec.report) == {"ucs", "E", "nu", "bts", "ucs_bts",
+                                                    "ci_ratio", "cd_ratio"}
