@@ -11,12 +11,14 @@ kratio     every mineral's pb_kratio and the joints' sj_kn/sj_ks         ν
 tension    every pb_ten and sj_ten                                       BTS
 cohesion   every pb_coh and sj_coh                                       UCS
 grain      every pb_ten and pb_coh (intragrain strength)                 UCS
+strength   every strength: pb_ten, pb_coh, sj_ten, sj_coh                UCS
 boundary   sj_ten and sj_coh (grain boundary against intragrain)         σci/σc
 =========  ============================================================  ==========
 
-``cohesion`` and ``grain`` both steer UCS: a calibration uses one of them (``knobs`` in the
-targets file). In the LdB GBM the UCS peak is set by intragrain tensile failure (docs/
-validation.md), so ``grain`` is the default.
+``cohesion``, ``grain`` and ``strength`` all steer UCS: a calibration uses one of them
+(``knobs`` in the targets file). ``strength`` is exact by dimensional analysis (every failure
+stress scales with it, the stress ratios stay). In the LdB GBM the UCS peak is set by
+intragrain tensile failure (docs/validation.md), so ``grain`` is the default.
 
 Knobs are factors on the starting rock, so the per-mineral contrasts it holds are kept. A round
 runs a UCS test and a Brazilian test on every seed (a sweep: local pool or Dask) and averages
@@ -57,6 +59,7 @@ KNOBS: dict[str, tuple[str, float, tuple[float, float]]] = {
     "tension": ("bts", 0.9, (0.2, 2.0)),
     "cohesion": ("ucs", 0.6, (0.1, 2.0)),
     "grain": ("ucs", 0.5, (0.1, 2.0)),  # with boundary's 0.5 on UCS: slope 1 together
+    "strength": ("ucs", 1.0, (0.5, 1.5)),
     "boundary": ("ci_ratio", 0.4, (0.05, 2.0)),
 }
 DEFAULT_KNOBS = ("stiffness", "kratio", "tension", "grain", "boundary")
@@ -240,6 +243,8 @@ def spec_from_dict(data: Mapping[str, Any], source: str = "targets") -> Calibrat
 def apply_knobs(rock: Rock, factors: Mapping[str, float]) -> Rock:
     """The rock with every knob's factor applied to its micro-parameters."""
     f = {k: float(factors.get(k, 1.0)) for k in KNOBS}
+    f["tension"] *= f["strength"]  # every strength: tension and cohesion alike
+    f["cohesion"] *= f["strength"]
     j = rock.joint
     sj_kn = j.sj_kn * f["stiffness"]
     joint = dataclasses.replace(
@@ -440,12 +445,14 @@ def calibrate(spec: CalibrationSpec, out: str | Path, *, scheduler: str | None =
         save_json(history, out / "rounds.json")
         if measured["failed"]:
             log(f"round {rnd}: failed tasks {measured['failed']}")
-        if all(met.values()):
+        if all(met.values()) and not measured["failed"]:
             log(f"round {rnd}: every target met")
             break
         if rnd < spec.max_rounds:
             factors = next_factors(spec, history)
-    best = max(history, key=lambda h: (sum(h["met"].values()), -_miss(spec, h["measured"])))
+    # a round with failed tasks averaged fewer seeds: it ranks below every complete round
+    best = max(history, key=lambda h: (not h["measured"]["failed"], sum(h["met"].values()),
+                                       -_miss(spec, h["measured"])))
     rock = Rock.from_dict(best["rock"], "calibrated rock")
     note = (f"calibrated by gbmpp calibrate on {datetime.date.today().isoformat()}: round "
             f"{best['round']} of {len(history)}, seeds {spec.seeds}, "
@@ -457,7 +464,8 @@ def calibrate(spec: CalibrationSpec, out: str | Path, *, scheduler: str | None =
     rock.save(out / "calibrated.toml")
     log(f"best round {best['round']}: {sum(best['met'].values())}/{len(best['met'])} targets met; "
         f"rock written to {out / 'calibrated.toml'}")
-    return {"rounds": history, "best": best, "converged": all(best["met"].values())}
+    converged = all(best["met"].values()) and not best["measured"]["failed"]
+    return {"rounds": history, "best": best, "converged": converged}
 
 
 def _miss(spec: CalibrationSpec, measured: Mapping[str, float]) -> float:

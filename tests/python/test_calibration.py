@@ -44,6 +44,12 @@ def test_knobs_scale_exactly_the_parameters_they_name():
     assert j.sj_ten == pytest.approx(0.5 * 0.25 * j0.sj_ten, rel=1e-15)
     assert j.sj_coh == pytest.approx(2.0 * 0.25 * j0.sj_coh, rel=1e-15)
     assert out.contact == rock.contact  # a genesis parameter: the packings stay valid
+    every = apply_knobs(rock, {"strength": 0.6})
+    assert every.joint.sj_ten == pytest.approx(0.6 * j0.sj_ten, rel=1e-15)
+    assert every.joint.sj_coh == pytest.approx(0.6 * j0.sj_coh, rel=1e-15)
+    assert every.minerals[0].bond.pb_ten == pytest.approx(0.6 * rock.minerals[0].bond.pb_ten,
+                                                          rel=1e-15)
+    assert every.minerals[0].bond.pb_emod == rock.minerals[0].bond.pb_emod
     assert apply_knobs(rock, {}) == rock
 
 
@@ -174,3 +180,21 @@ def _stiffer_rock(tmp_path):
     path = tmp_path / "stiffer.toml"
     apply_knobs(rocks.ldb_granite(), {"stiffness": 1.1}).save(path)
     return path
+
+
+def half_failing_model(task: Task, cache: str | None, threads: int) -> dict:
+    """The power-law stand-in with seed 2's Brazilian test always failing."""
+    if task.test == "brazilian" and task.seed == 2:
+        raise ValueError("mineral 3 has no complete grain in the specimen")
+    return power_law_model(task, cache, threads)
+
+
+def test_a_round_with_failed_tasks_never_counts_as_converged(tmp_path):
+    targets = {"E": LDB["E"], "ucs": LDB["ucs"], "bts": LDB["bts"]}
+    spec = spec_from_dict({"rock": "ldb-granite", "seeds": [1, 2], "max_rounds": 4,
+                           "knobs": ["stiffness", "tension", "grain"], "targets": targets}, "t")
+    res = calibrate(spec, tmp_path, workers=2, runner=half_failing_model, quiet=True)
+    assert len(res["rounds"]) == 4 and not res["converged"]
+    assert all(r["measured"]["failed"] == [f"round{r['round']}/brazilian/2"]
+               for r in res["rounds"])
+    assert "no complete grain" in (tmp_path / "rounds.csv").read_text()

@@ -4,9 +4,9 @@ a perturbed start on real specimens. docs/validation.md has the full five-seed t
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
-import numpy as np
 import pytest
 from test_sweep import tiny_rock
 
@@ -42,24 +42,33 @@ def test_calibrated_ldb_meets_its_targets(ldb_two_seeds, quantity, low, high, sc
 
 
 def test_calibrate_recovers_a_perturbed_start(tmp_path):
-    """Targets measured on the tiny rock itself (± 5 %, about twice the seed scatter of these
-    300-disc specimens); from E ×1.25, grain strength ×0.75 and tension ×1.3 the calibration
-    must meet them and land near the factors 1 that produced them."""
-    size = {"width": 0.012, "height": 0.024, "diameter": 0.012}
-    rock = tiny_rock()
+    """The UCS of 300-disc specimens of the preset's micro-parameters (two seeds) as the target
+    (± 5 %); from every strength ×0.6, a start that misses it by far, the calibration must meet
+    it again with every test complete, and the factor must come back to 1 within the band:
+    with the stiffnesses fixed every failure stress scales with the strengths (dimensional
+    analysis), so the solution is unique. (E and ν of such small specimens scatter by ±50 %
+    between seeds, too much to be targets here.)"""
+    size = {"width": 0.012, "height": 0.024, "diameter": 0.02}  # every mineral has a grain
+    preset = rocks.ldb_granite()
+    rock = dataclasses.replace(tiny_rock(), joint=preset.joint, minerals=tuple(
+        dataclasses.replace(m, bond=p.bond)
+        for m, p in zip(tiny_rock().minerals, preset.minerals, strict=True)))
     probe = spec_from_dict({"rock": rock.to_dict(), "seeds": [1, 2], "specimen": size,
                             "ucs": {"strain_rate": 4.0},
                             "targets": {"ucs": {"value": 1.0, "tolerance": 0.5}}}, "probe")
     cache = tmp_path / "packings"
-    truth = measure(run_local(tasks_for(probe, rock, "truth"), packing_cache=cache), "ci_lsr")
-    targets = {q: {"value": truth[q], "tolerance": 0.05 * truth[q]} for q in ("E", "ucs", "bts")}
+    truth_rows = run_local(tasks_for(probe, rock, "truth"), packing_cache=cache)
+    assert all(r["status"] == "ok" for r in truth_rows), [r["error"] for r in truth_rows]
+    truth = measure(truth_rows, "ci_lsr")
     spec = spec_from_dict({"rock": rock.to_dict(), "seeds": [1, 2], "specimen": size,
-                           "ucs": {"strain_rate": 4.0}, "max_rounds": 6,
-                           "knobs": ["stiffness", "tension", "grain"],
-                           "start": {"stiffness": 1.25, "grain": 0.75, "tension": 1.3},
-                           "targets": targets}, "perturbed")
+                           "ucs": {"strain_rate": 4.0}, "max_rounds": 5,
+                           "knobs": ["strength"], "start": {"strength": 0.6},
+                           "targets": {"ucs": {"value": truth["ucs"],
+                                               "tolerance": 0.05 * truth["ucs"]}}},
+                          "perturbed")
     res = calibrate(spec, tmp_path / "out", packing_cache=cache, quiet=True)
-    assert res["converged"], res["best"]["measured"]
-    for knob in ("stiffness", "tension", "grain"):
-        assert res["best"]["factors"][knob] == pytest.approx(1.0, abs=0.2), knob
-    assert np.isfinite(res["best"]["measured"]["ucs"])
+    first = res["rounds"][0]
+    assert first["measured"]["ucs"] < 0.8 * truth["ucs"]  # a real perturbation
+    assert res["converged"], [r["measured"]["ucs"] for r in res["rounds"]]
+    assert res["best"]["measured"]["failed"] == []
+    assert res["best"]["factors"]["strength"] == pytest.approx(1.0, abs=0.05)
