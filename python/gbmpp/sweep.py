@@ -18,7 +18,7 @@ import os
 import time
 import traceback
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -265,7 +265,3 @@ class Log:
         if self.path is not None:
             with self.path.open("a") as f:
                 f.write(line + "\n")
-
-
-def task_dict(task: Task) -> dict[str, Any]:
-    return asdict(task)
