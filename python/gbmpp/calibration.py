@@ -45,9 +45,9 @@ from typing import Any
 import numpy as np
 
 from gbmpp import rocks
-from gbmpp.checks import read_toml, seed_list
+from gbmpp.checks import finite, finite_positive, read_toml, seed_list, specimen_sizes
 from gbmpp.rocks import Rock
-from gbmpp.sweep import Log, Task, run_tasks, save_json, write_table
+from gbmpp.sweep import Log, Task, mean_sd, run_tasks, save_json, write_table
 
 # measured quantity -> how it is computed from the seed-mean table (SI units)
 QUANTITIES = ("ucs", "E", "nu", "bts", "ucs_bts", "ci_ratio", "cd_ratio")
@@ -130,12 +130,6 @@ class CalibrationSpec:
     brazilian: dict[str, Any] = field(default_factory=dict)
 
 
-def _number(where: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise ValueError(f"{where} = {value!r} is not allowed: it must be a finite number")
-    return float(value)
-
-
 def _target(name: str, table: Any) -> Target:
     where = f"targets.{name}"
     if not isinstance(table, Mapping):
@@ -147,14 +141,14 @@ def _target(name: str, table: Any) -> Target:
     if "value" in table:
         if "tolerance" not in table or {"min", "max"} & set(table):
             raise ValueError(f"{where}: give value with tolerance, or min and/or max")
-        tol = _number(f"{where}.tolerance", table["tolerance"])
+        tol = finite(f"{where}.tolerance", table["tolerance"])
         if tol <= 0:
             raise ValueError(f"{where}.tolerance = {tol} is not allowed: it must be > 0")
-        return Target(name, value=_number(f"{where}.value", table["value"]), tolerance=tol)
+        return Target(name, value=finite(f"{where}.value", table["value"]), tolerance=tol)
     if not {"min", "max"} & set(table):
         raise ValueError(f"{where}: give value with tolerance, or min and/or max")
-    lo = _number(f"{where}.min", table["min"]) if "min" in table else -math.inf
-    hi = _number(f"{where}.max", table["max"]) if "max" in table else math.inf
+    lo = finite(f"{where}.min", table["min"]) if "min" in table else -math.inf
+    hi = finite(f"{where}.max", table["max"]) if "max" in table else math.inf
     if not lo < hi:
         raise ValueError(f"{where}: min = {lo} must be below max = {hi}")
     return Target(name, low=lo, high=hi)
@@ -211,22 +205,15 @@ def spec_from_dict(data: Mapping[str, Any], source: str = "targets") -> Calibrat
     if not isinstance(start, Mapping) or set(start) - set(KNOBS):
         raise ValueError(f"{source}: start = {start!r} is not allowed: factors for "
                          f"{list(KNOBS)}")
-    for k, v in start.items():
-        if _number(f"start.{k}", v) <= 0:
-            raise ValueError(f"{source}: start.{k} = {v} is not allowed: a factor > 0")
-    spec.start = {k: float(v) for k, v in start.items()}
+    spec.start = {k: finite_positive(f"{source}: start.{k}", v, "a factor > 0")
+                  for k, v in start.items()}
     method = data.get("ci_method", spec.ci_method)
     if method not in CI_METHODS:
         raise ValueError(f"{source}: ci_method = {method!r} is not allowed: use one of "
                          f"{CI_METHODS}")
     spec.ci_method = method
-    size = data.get("specimen", {})
-    if not isinstance(size, Mapping) or set(size) - {"width", "height", "diameter"}:
-        raise ValueError(f"{source}: [specimen] takes width, height and diameter (m)")
-    for k, v in size.items():
-        if _number(f"specimen.{k}", v) <= 0:
-            raise ValueError(f"{source}: specimen.{k} = {v} is not allowed: a length > 0 m")
-        setattr(spec, k, float(v))
+    for k, v in specimen_sizes(source, data.get("specimen", {})).items():
+        setattr(spec, k, v)
     for test in ("ucs", "brazilian"):
         params = data.get(test, {})
         if not isinstance(params, Mapping):
@@ -281,12 +268,6 @@ def measure(rows: Sequence[Mapping[str, Any]], ci_method: str) -> dict[str, Any]
     ucs = [r for r in rows if r["test"] == "ucs" and r["status"] == "ok"]
     bts = [r for r in rows if r["test"] == "brazilian" and r["status"] == "ok"]
 
-    def stats(values: Sequence[float]) -> tuple[float, float]:
-        v = np.asarray(values, dtype=float)
-        v = v[np.isfinite(v)]
-        return (float(v.mean()) if len(v) else math.nan,
-                float(v.std(ddof=1)) if len(v) > 1 else math.nan)
-
     per = {
         "ucs": [r["peak_stress_pa"] for r in ucs],
         "E": [r["youngs_modulus_pa"] for r in ucs],
@@ -297,7 +278,7 @@ def measure(rows: Sequence[Mapping[str, Any]], ci_method: str) -> dict[str, Any]
     }
     out: dict[str, Any] = {"failed": [r["name"] for r in rows if r["status"] != "ok"]}
     for k, v in per.items():
-        out[k], out[f"{k}_sd"] = stats(v)
+        out[k], out[f"{k}_sd"] = mean_sd(v)
         out[f"{k}_n"] = int(np.count_nonzero(np.isfinite(np.asarray(v, dtype=float))))
     out["ucs_bts"] = out["ucs"] / out["bts"] if out["bts"] > 0 else math.nan
     return out
@@ -366,10 +347,6 @@ def next_factors(spec: CalibrationSpec, history: Sequence[dict[str, Any]]) -> di
     return factors
 
 
-def all_met(spec: CalibrationSpec, measured: Mapping[str, float]) -> bool:
-    return all(t.met(measured.get(q, math.nan)) for q, t in spec.targets.items())
-
-
 def load_rounds(spec: CalibrationSpec, path: str | Path) -> list[dict[str, Any]]:
     """The rounds of an earlier calibration (its rounds.json) to continue from; each round's
     rock must be this calibration's starting rock at that round's factors, or the factors
@@ -410,11 +387,9 @@ def calibrate(spec: CalibrationSpec, out: str | Path, *, scheduler: str | None =
     factors = (next_factors(spec, history) if history else
                {k: spec.start.get(k, 1.0) for k in KNOBS})
     all_rows: list[dict[str, Any]] = []
-    kw: dict[str, Any] = {"threads": threads, "packing_cache": cache}
+    kw: dict[str, Any] = {"threads": threads, "packing_cache": cache, "workers": workers}
     if runner is not None:
         kw["runner"] = runner
-    if scheduler is None:
-        kw["workers"] = workers
     log(f"calibrating {spec.rock.name}: seeds {spec.seeds}, knobs {spec.knobs}, targets "
         + ", ".join(f"{q} in [{t.bounds[0]:.4g}, {t.bounds[1]:.4g}]"
                     for q, t in spec.targets.items()))
@@ -423,7 +398,7 @@ def calibrate(spec: CalibrationSpec, out: str | Path, *, scheduler: str | None =
         tasks = tasks_for(spec, rock, f"round{rnd}")
         log(f"round {rnd}: " + ", ".join(f"{k} ×{v:.4g}" for k, v in factors.items()))
 
-        def done(k: int, row: dict[str, Any], n: int = len(tasks)) -> None:
+        def done(k: int, row: dict[str, Any]) -> None:
             log(f"  {row['name']}: {row['status']}"
                 + (f" {row['error']}" if row["status"] != "ok" else
                    f" peak {row.get('peak_stress_pa', math.nan) / 1e6:.2f} MPa"))

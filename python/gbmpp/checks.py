@@ -4,8 +4,10 @@ pybind's own TypeError, OverflowError or a silent truncation)."""
 
 from __future__ import annotations
 
+import math
 import numbers
 import tomllib
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -27,6 +29,30 @@ def number(name: str, value: Any, allowed: str) -> float:
     except OverflowError:
         raise ValueError(f"{name} = {huge(value)} is not allowed: it must be {allowed}, and it "
                          "is too large for a float") from None
+
+
+def finite(name: str, value: Any, allowed: str = "a finite number") -> float:
+    """`value` as a finite float, else a ValueError naming the field."""
+    x = number(name, value, allowed)
+    if not math.isfinite(x):
+        raise ValueError(f"{name} = {value!r} is not allowed: it must be {allowed}")
+    return x
+
+
+def finite_positive(name: str, value: Any, allowed: str = "a finite number > 0") -> float:
+    """`value` as a finite float > 0, else a ValueError naming the field."""
+    x = number(name, value, allowed)
+    if not (math.isfinite(x) and x > 0):
+        raise ValueError(f"{name} = {value!r} is not allowed: it must be {allowed}")
+    return x
+
+
+def specimen_sizes(where: str, table: Any) -> dict[str, float]:
+    """A [specimen] table of a sweep or targets file: width, height, diameter in m, each > 0."""
+    if not isinstance(table, Mapping) or set(table) - {"width", "height", "diameter"}:
+        raise ValueError(f"{where}: [specimen] takes width, height and diameter (m)")
+    return {k: finite_positive(f"{where}: specimen.{k}", v, "a finite length > 0 m")
+            for k, v in table.items()}
 
 
 def integer(name: str, value: Any, lo: int, hi: int) -> int:
@@ -80,7 +106,10 @@ def read_toml(path: str | Path, kind: str) -> dict[str, Any]:
         return tomllib.loads(p.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise ValueError(f"{kind} {p} does not exist") from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
+    except UnicodeDecodeError as err:  # TOML is UTF-8; the codec's message names no file
+        raise ValueError(f"{kind} {p} is not valid TOML: it is not UTF-8 text ({err.reason} "
+                         f"at byte {err.start})") from None
+    except tomllib.TOMLDecodeError as err:
         raise ValueError(f"{kind} {p} is not valid TOML: {err}") from None
     except OSError as err:  # a directory, no permission, ...
         raise ValueError(f"{kind} {p} cannot be read: {err.strerror or err}") from None

@@ -77,11 +77,8 @@ def run(args: argparse.Namespace) -> int:
                 f"{row['wall_time_s']:.0f} s" if row["status"] == "ok" else row["error"])
         log(f"[{finished[0]}/{len(tasks)}] {row['name']}: {row['status']} {what}")
 
-    kw: dict[str, Any] = {"threads": args.threads, "retries": spec.retries,
-                          "packing_cache": cache, "on_done": done}
-    if args.scheduler is None:
-        kw["workers"] = args.workers
-    rows = run_tasks(tasks, scheduler=args.scheduler, **kw)
+    rows = run_tasks(tasks, scheduler=args.scheduler, workers=args.workers, threads=args.threads,
+                     retries=spec.retries, packing_cache=cache, on_done=done)
     write_table(rows, args.out / "table.csv")
     summary = summarise(rows)
     save_json(summary, args.out / "summary.json")

@@ -2,7 +2,7 @@
 
 Builds a 50 × 100 mm LdB specimen (about 10,000 discs, 1,300 grains; the calibrated preset),
 loads it between frictionless platens at the UCS defaults (2/s, timestep safety 0.95, damping
-0.3: within 2 % of a 0.25/s reference) to 80 % post-peak, and writes out/demo/: the
+0.3; halving the rate moves its UCS by 2.8 %) to 80 % post-peak, and writes out/demo/: the
 specimen picture, summary.json, results.h5, history.csv, cracks.csv, report.png and vtk/.
 """
 

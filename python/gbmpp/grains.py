@@ -22,8 +22,7 @@ import numpy as np
 from scipy.spatial import ConvexHull
 
 from gbmpp.geometry import Outline, clip_convex, polygon_area
-from gbmpp.packing import pack_box
-from gbmpp.packing_cache import cached_packing, packing_key
+from gbmpp.packing_cache import cached_pack_box
 from gbmpp.rocks import Rock
 
 METHODS = ("voids", "laguerre")
@@ -199,10 +198,8 @@ def build_grains(rock: Rock, outline: Outline, *, seed: int, method: str = "void
     inputs = {"seed": int(rng.integers(2**31)), "emod": rock.contact.emod,
               "kratio": rock.contact.kratio, "density": 2650.0,
               "isotropic_stress": rock.isotropic_stress, "stress_tolerance": 0.3}
-    key = packing_key(radii, width=width, height=height, **inputs)
-    packing = cached_packing(packing_cache, key, lambda: pack_box(  # only its geometry is used
-        width, height, radii, **inputs, threads=threads, progress=progress,
-        label="grain packing"))
+    packing = cached_pack_box(packing_cache, width, height, radii, **inputs, threads=threads,
+                              progress=progress, label="grain packing")  # only its geometry
     x = packing.positions - pad  # outline coordinates
     r = packing.radii
     tri, centres = _power_triangulation(x, r)

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from gbmpp.packing import Packing
+from gbmpp.packing import Packing, pack_box
 
 # bump when pack_box changes what it computes: old files are then never read
 PACKING_VERSION = 1
@@ -50,6 +50,15 @@ def _read(path: Path) -> Packing | None:
                            steps=meta["steps"], stage_steps=meta["stage_steps"])
     except (OSError, ValueError, KeyError, json.JSONDecodeError):
         return None  # damaged or foreign: computed again and overwritten
+
+
+def cached_pack_box(cache: str | Path | None, width: float, height: float, radii: np.ndarray,
+                    *, threads: int | None, progress: bool, label: str,
+                    **inputs: float | int) -> Packing:
+    """pack_box(width, height, radii, **inputs) through the cache (keyed by all of them)."""
+    key = packing_key(radii, width=width, height=height, **inputs)
+    return cached_packing(cache, key, lambda: pack_box(
+        width, height, radii, **inputs, threads=threads, progress=progress, label=label))
 
 
 def cached_packing(cache: str | Path | None, key: str, compute: Callable[[], Packing]

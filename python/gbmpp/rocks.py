@@ -20,7 +20,7 @@ from typing import Any
 import tomli_w
 
 from gbmpp.bonds import ParallelBond
-from gbmpp.checks import huge, number
+from gbmpp.checks import finite_positive, huge, number, read_toml
 from gbmpp.joints import SmoothJoint
 
 FRACTION_TOLERANCE = 1e-6  # area fractions must sum to 1 within this (they are inputs, not data)
@@ -28,13 +28,6 @@ FRACTION_TOLERANCE = 1e-6  # area fractions must sum to 1 within this (they are 
 # the discs no longer form a connected solid at the low genesis stress.
 POROSITY_RANGE = (0.10, 0.40)
 _FLOAT_MAX = 1.7976931348623157e308  # sys.float_info.max: larger integers do not fit a float
-
-
-def _finite_positive(name: str, value: Any) -> None:
-    allowed = "a finite number > 0"
-    x = number(name, value, allowed)
-    if not (math.isfinite(x) and x > 0):
-        raise ValueError(f"{name} = {value!r} is not allowed: it must be {allowed}")
 
 
 def _name(field_name: str, value: Any) -> None:
@@ -56,8 +49,8 @@ class GrainSize:
     d_max: float
 
     def __post_init__(self) -> None:
-        _finite_positive("d_min", self.d_min)
-        _finite_positive("d_max", self.d_max)
+        finite_positive("d_min", self.d_min)
+        finite_positive("d_max", self.d_max)
         if self.d_max < self.d_min:
             raise ValueError(f"d_max = {self.d_max} is not allowed: it must be >= d_min = "
                              f"{self.d_min}")
@@ -65,7 +58,7 @@ class GrainSize:
     @classmethod
     def from_mean_sd(cls, mean: float, sd: float) -> GrainSize:
         """The uniform distribution with this mean and standard deviation (m)."""
-        _finite_positive("grain size mean", mean)
+        finite_positive("grain size mean", mean)
         allowed = "a finite number >= 0"
         sd = number("grain size sd", sd, allowed)
         if not (math.isfinite(sd) and sd >= 0):
@@ -104,7 +97,7 @@ class Mineral:
             raise ValueError(f"fraction of {self.name} = {self.fraction!r} is not allowed: it must "
                              "lie in (0, 1]")
         _instance(f"grain_size of {self.name}", self.grain_size, GrainSize)
-        _finite_positive(f"density of {self.name}", self.density)
+        finite_positive(f"density of {self.name}", self.density)
         _instance(f"bond of {self.name}", self.bond, ParallelBond)
         if not isinstance(self.color, str):  # written to TOML, read back as a string
             raise ValueError(f"color of {self.name} = {self.color!r} is not allowed: give a "
@@ -120,8 +113,8 @@ class LinearContact:
     fric: float = 0.5
 
     def __post_init__(self) -> None:
-        _finite_positive("contact emod", self.emod)
-        _finite_positive("contact kratio", self.kratio)
+        finite_positive("contact emod", self.emod)
+        finite_positive("contact kratio", self.kratio)
         fric = number("contact fric", self.fric, "a finite number >= 0")
         if not (math.isfinite(fric) and fric >= 0):
             raise ValueError(f"contact fric = {self.fric!r} is not allowed: it must be >= 0")
@@ -164,7 +157,7 @@ class Rock:
             listing = ", ".join(f"{m.name} {m.fraction}" for m in self.minerals)
             raise ValueError(f"mineral fractions sum to {total:.6g} ({listing}): they must sum to "
                              "1")
-        _finite_positive("radius_min", self.radius_min)
+        finite_positive("radius_min", self.radius_min)
         ratio = number("radius_ratio", self.radius_ratio, "a finite number >= 1")
         if not (math.isfinite(ratio) and ratio >= 1):
             raise ValueError(f"radius_ratio = {self.radius_ratio!r} is not allowed: it must be "
@@ -174,7 +167,7 @@ class Rock:
         if not (math.isfinite(porosity) and lo <= porosity <= hi):
             raise ValueError(f"porosity = {self.porosity!r} is not allowed: a random 2D packing "
                              f"reaches {lo} to {hi}")
-        _finite_positive("isotropic_stress", self.isotropic_stress)
+        finite_positive("isotropic_stress", self.isotropic_stress)
         if not math.isfinite(float(self.radius_min) * ratio):
             raise ValueError(f"radius_min × radius_ratio = {self.radius_min!r} × "
                              f"{self.radius_ratio!r} is not allowed: radius_max must be finite")
@@ -311,17 +304,7 @@ def loads_rock(text: str, source: str = "rock") -> Rock:
 
 def load_rock(path: str | Path) -> Rock:
     """Read a rock from a TOML file (the format ``Rock.save`` writes)."""
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ValueError(f"rock file {p} does not exist") from None
-    except UnicodeDecodeError as err:  # TOML is UTF-8; the codec's message names no file
-        raise ValueError(f"rock file {p} is not valid TOML: it is not UTF-8 text ({err.reason} "
-                         f"at byte {err.start})") from None
-    except OSError as err:  # a directory, no permission, ...
-        raise ValueError(f"rock file {p} cannot be read: {err.strerror or err}") from None
-    return loads_rock(text, str(p))
+    return _rock_from_dict(read_toml(path, "rock file"), str(Path(path)))
 
 
 # ---------------------------------------------------------------------- presets

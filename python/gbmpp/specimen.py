@@ -16,8 +16,8 @@ import numpy as np
 from gbmpp.geometry import Outline, containing_polygon
 from gbmpp.grains import METHODS, GrainStructure, build_grains
 from gbmpp.heterogeneity import design_heterogeneity, realised_heterogeneity
-from gbmpp.packing import Packing, check_threads, pack_box, uniform_radii
-from gbmpp.packing_cache import cached_packing, packing_key
+from gbmpp.packing import Packing, check_threads, uniform_radii
+from gbmpp.packing_cache import cached_pack_box
 from gbmpp.rocks import Rock
 from gbmpp.simulation import Simulation
 
@@ -192,10 +192,8 @@ def make_specimen(rock: Rock, *, shape: str = "rectangle", width: float = 0.05,
     inputs = {"seed": int(rng.integers(2**31)), "emod": rock.contact.emod,
               "kratio": rock.contact.kratio, "density": 2650.0,
               "isotropic_stress": rock.isotropic_stress}
-    key = packing_key(radii, width=box_w, height=box_h, **inputs)
-    packing = cached_packing(packing_cache, key, lambda: pack_box(
-        box_w, box_h, radii, **inputs, threads=threads, progress=progress,
-        label="specimen packing"))
+    packing = cached_pack_box(packing_cache, box_w, box_h, radii, **inputs, threads=threads,
+                              progress=progress, label="specimen packing")
     pos, rad = packing.positions, packing.radii
     if shape == "disc":
         keep = outline.contains(pos)

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from gbmpp import rocks
-from gbmpp.checks import read_toml, seed_list
+from gbmpp.checks import finite, read_toml, seed_list, specimen_sizes
 from gbmpp.heterogeneity import design_heterogeneity, grain_size_level
 from gbmpp.rocks import Rock
 from gbmpp.sweep import TESTS, Task, group_stats
@@ -89,17 +89,15 @@ def _level(source: str, k: int, entry: Any, base: Rock) -> Case:
         c = entry.get("contrast", 1.0)
         h = entry.get("spread", 0.0)
         mean = entry.get("mean")
-        for key, v in (("contrast", c), ("spread", h), ("mean", 1.0 if mean is None else mean)):
-            if isinstance(v, bool) or not isinstance(v, int | float):
-                raise ValueError(f"{where}: {key} = {v!r} is not allowed: it must be a number")
+        c, h = finite(f"{where}: contrast", c), finite(f"{where}: spread", h)
+        mean = None if mean is None else finite(f"{where}: mean", mean)
         try:
-            rock = grain_size_level(base, float(c), float(h),
-                                    None if mean is None else float(mean))
+            rock = grain_size_level(base, c, h, mean)
         except ValueError as err:
             raise ValueError(f"{where}: {err}") from None
-        labels = {"contrast": float(c), "spread": float(h)}
+        labels = {"contrast": c, "spread": h}
         if mean is not None:
-            labels["mean_design_m"] = float(mean)
+            labels["mean_design_m"] = mean
     labels["H_design"] = design_heterogeneity(rock)["H"]
     return Case(name, rock, labels)
 
@@ -127,13 +125,7 @@ def sweep_from_dict(data: Mapping[str, Any], source: str = "sweep",
     retries = data.get("retries", 1)
     if isinstance(retries, bool) or not isinstance(retries, int) or not 0 <= retries <= 10:
         raise ValueError(f"{source}: retries = {retries!r} is not allowed: an integer in [0, 10]")
-    size = data.get("specimen", {})
-    if not isinstance(size, Mapping) or set(size) - {"width", "height", "diameter"}:
-        raise ValueError(f"{source}: [specimen] takes width, height and diameter (m)")
-    for k, v in size.items():
-        if isinstance(v, bool) or not isinstance(v, int | float) or not (
-                math.isfinite(v) and v > 0):
-            raise ValueError(f"{source}: specimen.{k} = {v!r} is not allowed: a length > 0 m")
+    size = specimen_sizes(source, data.get("specimen", {}))
     params = {}
     for t in TESTS:
         table = data.get(t, {})
@@ -149,8 +141,7 @@ def sweep_from_dict(data: Mapping[str, Any], source: str = "sweep",
     names = [c.name for c in cases]
     if len(set(names)) != len(names):
         raise ValueError(f"{source}: case names must be unique, got {names}")
-    return SweepSpec(base, cases, seeds, list(tests), {k: float(v) for k, v in size.items()},
-                     params, retries)
+    return SweepSpec(base, cases, seeds, list(tests), size, params, retries)
 
 
 def fit_line(x: Sequence[float], y: Sequence[float]) -> dict[str, float]:

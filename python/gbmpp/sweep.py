@@ -46,11 +46,6 @@ class Task:
             raise ValueError(f"test = {self.test!r} is not allowed: use one of {TESTS}")
 
 
-def _at_peak(history: Mapping[str, np.ndarray], peak: int, column: str) -> float:
-    values = history.get(column)
-    return float(values[peak]) if values is not None and len(values) > peak else math.nan
-
-
 def result_row(task: Task, summary: Mapping[str, Any], history: Mapping[str, np.ndarray]
                ) -> dict[str, Any]:
     """The table row of a finished test: thresholds, moduli, strengths and crack counts (at the
@@ -58,10 +53,11 @@ def result_row(task: Task, summary: Mapping[str, Any], history: Mapping[str, np.
     th = summary.get("thresholds", {})
     peak = int(th.get("peak_index", 0))
 
-    def at_peak(*cols: str) -> float:
-        return sum(_at_peak(history, peak, c) for c in cols)
+    def at_peak(*cols: str) -> float:  # the sum of history columns at the peak's sample
+        return sum(float(history[c][peak]) if len(history.get(c, ())) > peak else math.nan
+                   for c in cols)
 
-    row: dict[str, Any] = {
+    return {
         "name": task.name, "test": task.test, "seed": task.seed, **dict(task.labels),
         "status": "ok", "error": "",
         "n_particles": summary["n_particles"], "n_grains": summary["n_grains"],
@@ -83,7 +79,6 @@ def result_row(task: Task, summary: Mapping[str, Any], history: Mapping[str, np.
         "cracks_at_peak_shear": at_peak("cracks_pb_shear", "cracks_sj_shear"),
         "steps": summary["steps"], "wall_time_s": summary["wall_time_s"],
     }
-    return row
 
 
 def run_task(task: Task, packing_cache: str | None = None, threads: int = 1) -> dict[str, Any]:
@@ -199,7 +194,8 @@ def run_dask(tasks: Sequence[Task], address: str, *, threads: int = 1, retries: 
 
 def run_tasks(tasks: Sequence[Task], *, scheduler: str | None = None, **kw: Any
               ) -> list[dict[str, Any]]:
-    """A local pool, or the Dask cluster at `scheduler` when one is given."""
+    """A local pool, or the Dask cluster at `scheduler` when one is given (which sizes itself:
+    `workers` is then ignored)."""
     if scheduler:
         kw.pop("workers", None)
         return run_dask(tasks, scheduler, **kw)
@@ -224,6 +220,14 @@ def write_table(rows: Sequence[Mapping[str, Any]], path: str | Path) -> Path:
     return path
 
 
+def mean_sd(values: Iterable[float]) -> tuple[float, float]:
+    """Mean and sample standard deviation of the finite values (NaN when too few)."""
+    v = np.asarray(list(values), dtype=float)
+    v = v[np.isfinite(v)]
+    return (float(v.mean()) if len(v) else math.nan,
+            float(v.std(ddof=1)) if len(v) > 1 else math.nan)
+
+
 def group_stats(rows: Sequence[Mapping[str, Any]], by: str, columns: Sequence[str]
                 ) -> list[dict[str, Any]]:
     """Mean, sample standard deviation and count of `columns` per value of `by` (ok rows only,
@@ -236,10 +240,7 @@ def group_stats(rows: Sequence[Mapping[str, Any]], by: str, columns: Sequence[st
     for key, members in groups.items():
         entry: dict[str, Any] = {by: key, "n": len(members)}
         for c in columns:
-            v = np.array([float(m[c]) for m in members if c in m], dtype=float)
-            v = v[np.isfinite(v)]
-            entry[c] = float(v.mean()) if len(v) else math.nan
-            entry[f"{c}_sd"] = float(v.std(ddof=1)) if len(v) > 1 else math.nan
+            entry[c], entry[f"{c}_sd"] = mean_sd(float(m[c]) for m in members if c in m)
         out.append(entry)
     return out
 

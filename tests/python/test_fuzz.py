@@ -995,7 +995,7 @@ def test_make_specimen_refuses_bad_arguments(data: st.DataObject, shape: str,
         for name in data.draw(st.lists(st.sampled_from(names), min_size=1, unique=True)):
             kw[name] = data.draw(BAD_SIZES)
             words += [name, "discs"]
-    with mock.patch("gbmpp.specimen.pack_box", _no_genesis):
+    with mock.patch("gbmpp.specimen.cached_pack_box", _no_genesis):
         with pytest.raises(ValueError) as err:
             gbmpp.make_specimen(rock, **kw)
     assert any(w in str(err.value) for w in words), f"{err.value} names none of {words}"
@@ -1101,7 +1101,7 @@ def _not_an_option(text: str) -> bool:
 def test_cli_random_arguments(data: st.DataObject, bad_files: Path, capsys: Any) -> None:
     argv = data.draw(argvs(bad_files))
     capsys.readouterr()  # the fixture spans all examples: start clean
-    with mock.patch("gbmpp.specimen.pack_box", _no_genesis), \
+    with mock.patch("gbmpp.specimen.cached_pack_box", _no_genesis), \
             mock.patch("gbmpp.demo.main", _no_genesis):
         try:
             code = cli.main(argv)
