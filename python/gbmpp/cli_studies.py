@@ -62,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
         return 0 if res["converged"] else 1
 
     from gbmpp.study import load_sweep, markdown, plot_study, summarise
-    from gbmpp.sweep import Log, run_tasks, save_json, write_table
+    from gbmpp.sweep import Log, run_tasks, save_json, write_histories, write_table
 
     spec = load_sweep(args.file)
     tasks = spec.tasks()
@@ -80,6 +80,7 @@ def run(args: argparse.Namespace) -> int:
     rows = run_tasks(tasks, scheduler=args.scheduler, workers=args.workers, threads=args.threads,
                      retries=spec.retries, packing_cache=cache, on_done=done)
     write_table(rows, args.out / "table.csv")
+    histories = write_histories(rows, args.out / "histories.h5")
     summary = summarise(rows)
     save_json(summary, args.out / "summary.json")
     (args.out / "summary.md").write_text(markdown(summary))
@@ -93,6 +94,7 @@ def run(args: argparse.Namespace) -> int:
     failed = summary["failed"]
     for f in failed:
         log(f"FAILED {f['name']}: {f['error']}")
-    log(f"wrote {args.out / 'table.csv'}, summary.json, summary.md" + (", study.png" if (
-        args.out / "study.png").exists() else ""))
+    log(f"wrote {args.out / 'table.csv'}, summary.json, summary.md"
+        + (", histories.h5" if histories else "")
+        + (", study.png" if (args.out / "study.png").exists() else ""))
     return EXIT_TASKS_FAILED if failed else 0

@@ -48,7 +48,10 @@ def main(argv: list[str] | None = None) -> None:
     for key, name in (("ci_lsr", "lateral strain response"), ("ci_cvs", "crack volumetric"),
                       ("ci_crack_onset", "first crack"), ("ci_crack_fraction", "1 % of cracks")):
         print(f"  sigma_ci           {th[key] / 1e6:8.1f} MPa ({name})")
-    print(f"  sigma_cd           {th['cd_volumetric'] / 1e6:8.1f} MPa (volumetric reversal)")
+    print(f"  sigma_cd           {th['cd_volumetric'] / 1e6:8.1f} MPa (2D volumetric reversal, "
+          "ε_a + ε_l)")
+    print(f"  sigma_cd           {th['cd_axisymmetric'] / 1e6:8.1f} MPa (lab volumetric reversal, "
+          "ε_a + 2ε_l)")
     c = s["cracks"]
     print(f"  cracks             {c['total']:8d} ({c['intragrain']} intragrain, "
           f"{c['grain_boundary']} grain boundary; {c['tensile']} tensile, {c['shear']} shear)")

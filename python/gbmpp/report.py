@@ -31,7 +31,9 @@ def plot_report(res: TestResult, path: str | Path, dpi: int = 150) -> Path:
     for key, colour, name in (("ci_lsr", "tab:orange", "σci (LSR)"),
                               ("ci_cvs", "tab:purple", "σci (CVS)"),
                               ("ci_crack_fraction", "tab:brown", "σci (1 % cracks)"),
-                              ("cd_volumetric", "tab:red", "σcd"), ("peak_stress", "k", "σc")):
+                              ("cd_volumetric", "tab:red", "σcd (ε_a + ε_l)"),
+                              ("cd_axisymmetric", "tab:pink", "σcd (ε_a + 2ε_l)"),
+                              ("peak_stress", "k", "σc")):
         v = th.get(key)
         if v is not None and np.isfinite(v):
             a.axhline(v / 1e6, color=colour, lw=0.8, ls="--", label=f"{name} {v / 1e6:.0f} MPa")

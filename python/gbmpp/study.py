@@ -38,9 +38,10 @@ from gbmpp.sweep import TESTS, Task, group_stats
 # quantities summarised per case (the row columns of gbmpp.sweep.result_row)
 STUDY_COLUMNS = ("H", "mean_grain_size_m", "peak_stress_pa", "youngs_modulus_pa",
                  "poisson_ratio", "ci_lsr_pa", "ci_cvs_pa", "ci_crack_fraction_pa", "cd_pa",
-                 "tensile_strength_pa", "cracks_at_peak_intragrain",
+                 "cd_axisymmetric_pa", "tensile_strength_pa", "cracks_at_peak_intragrain",
                  "cracks_at_peak_grain_boundary", "cracks_intragrain", "cracks_grain_boundary")
-FITTED = ("ci_lsr_pa", "cd_pa", "peak_stress_pa", "youngs_modulus_pa", "tensile_strength_pa")
+FITTED = ("ci_lsr_pa", "cd_pa", "cd_axisymmetric_pa", "peak_stress_pa", "youngs_modulus_pa",
+          "tensile_strength_pa")
 
 
 @dataclass(frozen=True)
@@ -190,10 +191,13 @@ def plot_study(summary: Mapping[str, Any], path: str | Path) -> Path:
     h = np.array([c["H"] for c in cases])
     hs = np.array([c["H_sd"] for c in cases])
     fig, ax = plt.subplots(1, 3, figsize=(13, 4))
-    for q, label, colour in (("peak_stress_pa", "σc", "k"), ("cd_pa", "σcd", "tab:red"),
+    for q, label, colour in (("peak_stress_pa", "σc", "k"), ("cd_pa", "σcd (ε_a + ε_l)", "tab:red"),
+                             ("cd_axisymmetric_pa", "σcd (ε_a + 2ε_l)", "tab:pink"),
                              ("ci_lsr_pa", "σci (LSR)", "tab:blue")):
-        y = np.array([c[q] for c in cases]) / 1e6
-        ys = np.array([c[f"{q}_sd"] for c in cases]) / 1e6
+        y = np.array([c.get(q, math.nan) for c in cases]) / 1e6
+        if not np.any(np.isfinite(y)):
+            continue  # a table from before the column existed
+        ys = np.array([c.get(f"{q}_sd", math.nan) for c in cases]) / 1e6
         ax[0].errorbar(h, y, yerr=ys, xerr=hs, fmt="o", color=colour, capsize=3, label=label)
         f = summary["fits_vs_H"].get(q)
         if f and math.isfinite(f["slope"]):
@@ -221,7 +225,8 @@ def plot_study(summary: Mapping[str, Any], path: str | Path) -> Path:
 
 # (column, header, scale) of the markdown tables
 _MD_UCS = (("H", "H (realised)", 1.0), ("peak_stress_pa", "σc, MPa", 1e6),
-           ("ci_lsr_pa", "σci LSR, MPa", 1e6), ("cd_pa", "σcd, MPa", 1e6),
+           ("ci_lsr_pa", "σci LSR, MPa", 1e6), ("cd_pa", "σcd (ε_a + ε_l), MPa", 1e6),
+           ("cd_axisymmetric_pa", "σcd (ε_a + 2ε_l), MPa", 1e6),
            ("youngs_modulus_pa", "E, GPa", 1e9), ("poisson_ratio", "ν", 1.0),
            ("cracks_at_peak_intragrain", "intragrain cracks at peak", 1.0),
            ("cracks_at_peak_grain_boundary", "grain-boundary cracks at peak", 1.0))

@@ -5,6 +5,10 @@ Each task is one specimen: genesis (through the shared packing cache) and one te
 A task that raises is tried again up to ``retries`` times; one that still fails gets a row with
 ``status = "failed"`` and the error, so a table always has a row for every task, in task order.
 Results do not depend on where a task ran: a task draws nothing from its worker.
+
+A finished row also carries the test's sampled history under ``HISTORY`` (column → (n,) array,
+the protocol's units); the table leaves it out and `write_histories` files it, so a threshold
+can be picked again later without re-running the specimen.
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ from typing import Any
 import numpy as np
 
 TESTS = ("ucs", "brazilian", "biaxial")
+HISTORY = "history"  # the row key of a finished task's history (not a table column)
 
 
 @dataclass(frozen=True)
@@ -68,6 +73,7 @@ def result_row(task: Task, summary: Mapping[str, Any], history: Mapping[str, np.
         "ci_lsr_pa": th.get("ci_lsr", math.nan), "ci_cvs_pa": th.get("ci_cvs", math.nan),
         "ci_crack_fraction_pa": th.get("ci_crack_fraction", math.nan),
         "cd_pa": th.get("cd_volumetric", math.nan),
+        "cd_axisymmetric_pa": th.get("cd_axisymmetric", math.nan),
         "tensile_strength_pa": summary.get("tensile_strength_pa", math.nan),
         "max_stress_pa": summary.get("max_stress_pa", summary["peak_stress_pa"]),
         "cracks_total": summary["cracks"]["total"],
@@ -100,7 +106,9 @@ def run_task(task: Task, packing_cache: str | None = None, threads: int = 1) -> 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the quasi-static notes are in the summary
         res = run(spec, **dict(task.params))
-    return result_row(task, res.summary, res.history)
+    row = result_row(task, res.summary, res.history)
+    row[HISTORY] = {k: np.asarray(v, dtype=float) for k, v in res.history.items()}
+    return row
 
 
 def failed_row(task: Task, error: str) -> dict[str, Any]:
@@ -207,7 +215,7 @@ def run_tasks(tasks: Sequence[Task], *, scheduler: str | None = None, **kw: Any
 def columns_of(rows: Iterable[Mapping[str, Any]]) -> list[str]:
     cols: list[str] = []
     for r in rows:
-        cols += [k for k in r if k not in cols]
+        cols += [k for k in r if k not in cols and k != HISTORY]
     return cols
 
 
@@ -215,10 +223,38 @@ def write_table(rows: Sequence[Mapping[str, Any]], path: str | Path) -> Path:
     """CSV with the union of the rows' columns (a failed row leaves its results empty)."""
     path = Path(path)
     with path.open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=columns_of(rows), restval="")
+        w = csv.DictWriter(f, fieldnames=columns_of(rows), restval="", extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
     return path
+
+
+def write_histories(rows: Sequence[Mapping[str, Any]], path: str | Path) -> Path | None:
+    """The finished rows' histories in one HDF5 file: dataset ``<task name>/<column>`` (task
+    names are case/test/seed; table.csv holds the rows). None when no row has a history (every
+    task failed)."""
+    from gbmpp import _core
+
+    data = {f"{r['name']}/{col}": np.asarray(v, dtype=float)
+            for r in rows if HISTORY in r for col, v in r[HISTORY].items()}
+    if not data:
+        return None
+    _core.h5_write(str(path), data, {"format": "gbmpp sweep histories 1"})
+    return Path(path)
+
+
+def read_histories(path: str | Path) -> dict[str, dict[str, np.ndarray]]:
+    """Task name → history columns, from a file `write_histories` wrote."""
+    from gbmpp import _core
+
+    data, attrs = _core.h5_read(str(path))
+    if attrs.get("format") != "gbmpp sweep histories 1":
+        raise ValueError(f"{path} is an HDF5 file but not gbmpp sweep histories")
+    out: dict[str, dict[str, np.ndarray]] = {}
+    for key, values in data.items():
+        name, col = key.rsplit("/", 1)
+        out.setdefault(name.lstrip("/"), {})[col] = np.asarray(values)
+    return out
 
 
 def mean_sd(values: Iterable[float]) -> tuple[float, float]:

@@ -918,10 +918,11 @@ def test_thresholds_on_random_curves(h: tuple[list[np.ndarray], dict[str, Any]])
     assert t.peak_stress == np.max(s1) and s1[t.peak_index] == t.peak_stress
     for key, value in t.as_dict().items():
         assert not math.isinf(value), key  # finite, or NaN where documented
-    for key in ("ci_crack_onset", "ci_crack_fraction", "ci_lsr", "ci_cvs", "cd_volumetric"):
+    for key in ("ci_crack_onset", "ci_crack_fraction", "ci_lsr", "ci_cvs", "cd_volumetric",
+                "cd_axisymmetric"):
         value = getattr(t, key)
         assert math.isnan(value) or value in s1, key  # a stress on the curve
-    assert math.isfinite(t.cd_volumetric)
+    assert math.isfinite(t.cd_volumetric) and math.isfinite(t.cd_axisymmetric)
 
 
 def test_threshold_regressions() -> None:

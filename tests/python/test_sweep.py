@@ -3,6 +3,7 @@ rows from a local pool, a Dask cluster and in-process; the packing cache; sweep 
 
 from __future__ import annotations
 
+import csv
 import dataclasses
 import json
 import math
@@ -14,11 +15,12 @@ import pytest
 from conftest import small_rock
 
 from gbmpp import make_specimen
+from gbmpp.analysis import analyse_compression
 from gbmpp.cli import main
 from gbmpp.packing_cache import cached_packing
 from gbmpp.rocks import GrainSize
 from gbmpp.study import fit_line, load_sweep, sweep_from_dict
-from gbmpp.sweep import Task, run_dask, run_local, run_task
+from gbmpp.sweep import HISTORY, Task, read_histories, run_dask, run_local, run_task
 
 SIZE = {"width": 0.012, "height": 0.024}  # ~270 discs of the tiny rock: a UCS in ~2 s
 FAST = {"strain_rate": 4.0}
@@ -41,10 +43,12 @@ def _tasks() -> list[Task]:
 
 
 def _same(a: dict, b: dict) -> bool:
-    keys = set(a) - {"wall_time_s", "error"}
-    return keys == set(b) - {"wall_time_s", "error"} and all(
+    """The same row values and, bit for bit, the same history."""
+    keys = set(a) - {"wall_time_s", "error", HISTORY}
+    ha, hb = a.get(HISTORY, {}), b.get(HISTORY, {})
+    return keys == set(b) - {"wall_time_s", "error", HISTORY} and all(
         a[k] == b[k] or (isinstance(a[k], float) and math.isnan(a[k]) and math.isnan(b[k]))
-        for k in keys)
+        for k in keys) and set(ha) == set(hb) and all(np.array_equal(ha[k], hb[k]) for k in ha)
 
 
 @pytest.fixture(scope="module")
@@ -170,6 +174,18 @@ def test_cli_sweep_writes_the_table(tmp_path, capsys):
     assert summary["failed"] == [] and (out / "study.png").stat().st_size > 0
     md = (out / "summary.md").read_text()
     assert "| equal | 1 |" in md and "| base | 1 |" in md
+    # the histories file holds each task's curve: picking the thresholds again from it gives the
+    # table's values exactly
+    histories = read_histories(out / "histories.h5")
+    rows = list(csv.DictReader(table))
+    assert sorted(histories) == sorted(r["name"] for r in rows)
+    for r in rows:
+        h = histories[r["name"]]
+        t = analyse_compression(h["axial_strain"], h["lateral_strain"], h["axial_stress"],
+                                h["cracks"])
+        assert t.peak_stress == float(r["peak_stress_pa"]) == np.max(h["axial_stress"])
+        assert t.cd_volumetric == float(r["cd_pa"])
+        assert t.cd_axisymmetric == float(r["cd_axisymmetric_pa"])
     assert main(["sweep", str(tmp_path / "missing.toml"), "--out", str(out)]) == 1
     assert "sweep file" in capsys.readouterr().err
 

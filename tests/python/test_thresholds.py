@@ -47,6 +47,17 @@ def test_thresholds_on_a_synthetic_curve():
     assert t.ci_lsr == pytest.approx(CI + (CD - CI) ** 2 / (2 * CD), abs=2 * step)
 
 
+def test_lab_volumetric_strain_turns_where_the_lateral_ratio_reaches_one_half():
+    # ε_a + 2ε_l has slope (1 − 2ν)/E − 4c(σ − σci): zero at σci + (1 − 2ν)/(4cE), which on the
+    # synthetic curve is σci + (1 − 2ν)(σcd − σci)/(2(1 − ν)) = 103.3 MPa, below the 2D σcd
+    ea, el, s, cracks, c = synthetic()
+    t = analyse_compression(ea, el, s, cracks)
+    expected = CI + (1 - 2 * NU) / (4 * c * E)
+    assert expected == pytest.approx(CI + (1 - 2 * NU) * (CD - CI) / (2 * (1 - NU)))
+    assert t.cd_axisymmetric == pytest.approx(expected, abs=PEAK / 2000)
+    assert t.cd_axisymmetric < t.cd_volumetric
+
+
 def test_cvs_recovers_ci_when_nu_is_measured_in_the_elastic_range():
     # a curve whose 50 % window is elastic (σci above it): CVS sees the crack strain exactly
     ci = 120e6
@@ -80,5 +91,6 @@ def test_biaxial_curve_uses_the_deviator():
     base = analyse_compression(ea, el, s, cracks)
     conf = analyse_compression(ea, el, s + sigma3, cracks, confinement=sigma3)
     assert conf.E == pytest.approx(base.E, rel=1e-9) and conf.nu == pytest.approx(base.nu)
-    for key in ("ci_crack_onset", "ci_crack_fraction", "ci_lsr", "cd_volumetric", "ci_cvs"):
+    for key in ("ci_crack_onset", "ci_crack_fraction", "ci_lsr", "cd_volumetric", "ci_cvs",
+                "cd_axisymmetric"):
         assert getattr(conf, key) == pytest.approx(getattr(base, key) + sigma3, rel=1e-9), key

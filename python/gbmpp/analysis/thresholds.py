@@ -18,6 +18,10 @@ Every method's value is reported under its name:
   largest departure before peak, searched from 15 % of peak.
 - ``cd_volumetric`` — σ1 at the reversal of ε_v (its maximum before peak; the peak itself when
   ε_v rises to the end, as in most 2D UCS runs).
+- ``cd_axisymmetric`` — the same reversal of the lab's volumetric strain ε_a + 2ε_l, the 2D
+  lateral strain read as the radial strain of a cylinder (docs/theory.md). The 2D area strain
+  ε_a + ε_l turns only when the lateral tangent ratio −dε_l/dε_a reaches 1, the lab's volume
+  when it reaches 0.5, so the 2D σcd is not the lab's σcd: compare lab targets with this one.
 
 LSR and CVS return NaN when the departure they look for stays below 1e-3 of the axial strain at
 peak (an elastic curve has none); the strain bands are taken on the deviator σ1 − σ3. ``E`` and
@@ -50,6 +54,7 @@ class Thresholds:
     ci_lsr: float
     ci_cvs: float
     cd_volumetric: float
+    cd_axisymmetric: float  # Pa
 
     def as_dict(self) -> dict[str, float]:
         return {k: float(v) for k, v in asdict(self).items()}
@@ -167,6 +172,7 @@ def _analyse(ea: np.ndarray, el: np.ndarray, s1: np.ndarray, nc: np.ndarray, con
     ev = ea + el
     cd_i = int(np.argmax(ev[: peak + 1]))
     cd = float(s1[cd_i])
+    cd_axi = float(s1[int(np.argmax((ea + 2.0 * el)[: peak + 1]))])
 
     # crack counts
     onset_i = _first_crossing(nc[: peak + 1], 0.5)
@@ -200,4 +206,5 @@ def _analyse(ea: np.ndarray, el: np.ndarray, s1: np.ndarray, nc: np.ndarray, con
         if np.all(np.isfinite(depart)) and np.max(depart) > floor:
             out = np.flatnonzero(depart > cvs_fraction * np.max(depart))
             ci_cvs = float(s1[out[0]])
-    return Thresholds(float(s1[peak]), peak, e_mod, nu, ci_onset, ci_frac, ci_lsr, ci_cvs, cd)
+    return Thresholds(float(s1[peak]), peak, e_mod, nu, ci_onset, ci_frac, ci_lsr, ci_cvs, cd,
+                      cd_axi)
