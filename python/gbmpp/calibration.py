@@ -280,7 +280,8 @@ def measure(rows: Sequence[Mapping[str, Any]], ci_method: str) -> dict[str, Any]
         "nu": [r["poisson_ratio"] for r in ucs],
         "bts": [r["tensile_strength_pa"] for r in bts],
         "ci_ratio": [r[f"{ci_method}_pa"] / r["peak_stress_pa"] for r in ucs],
-        "cd_ratio": [r["cd_pa"] / r["peak_stress_pa"] for r in ucs],
+        # σcd as the laboratory measures it: the reversal of ε_a + 2ε_l (docs/theory.md)
+        "cd_ratio": [r["cd_axisymmetric_pa"] / r["peak_stress_pa"] for r in ucs],
     }
     out: dict[str, Any] = {"failed": [r["name"] for r in rows if r["status"] != "ok"]}
     for k, v in per.items():
