@@ -253,7 +253,7 @@ def read_histories(path: str | Path) -> dict[str, dict[str, np.ndarray]]:
     out: dict[str, dict[str, np.ndarray]] = {}
     for key, values in data.items():
         name, col = key.rsplit("/", 1)
-        out.setdefault(name.lstrip("/"), {})[col] = np.asarray(values)
+        out.setdefault(name, {})[col] = np.asarray(values)
     return out
 
 

@@ -172,7 +172,7 @@ def _analyse(ea: np.ndarray, el: np.ndarray, s1: np.ndarray, nc: np.ndarray, con
     ev = ea + el
     cd_i = int(np.argmax(ev[: peak + 1]))
     cd = float(s1[cd_i])
-    cd_axi = float(s1[int(np.argmax((ea + 2.0 * el)[: peak + 1]))])
+    cd_axi = float(s1[int(np.argmax((ev + el)[: peak + 1]))])  # ε_a + 2ε_l
 
     # crack counts
     onset_i = _first_crossing(nc[: peak + 1], 0.5)
