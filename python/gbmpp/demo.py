@@ -45,8 +45,10 @@ def main(argv: list[str] | None = None) -> None:
     print(f"  peak stress        {s['peak_stress_pa'] / 1e6:8.1f} MPa")
     print(f"  Young's modulus    {s['youngs_modulus_pa'] / 1e9:8.1f} GPa (tangent at 50 % of peak)")
     print(f"  Poisson's ratio    {s['poisson_ratio']:8.3f}")
-    for key, name in (("ci_lsr", "lateral strain response"), ("ci_cvs", "crack volumetric"),
-                      ("ci_crack_onset", "first crack"), ("ci_crack_fraction", "1 % of cracks")):
+    for key, name in (("ci_lsr", "lateral strain response, chord to the lab σcd"),
+                      ("ci_lsr_area", "lateral strain response, chord to the 2D σcd"),
+                      ("ci_cvs", "crack volumetric"), ("ci_crack_onset", "first crack"),
+                      ("ci_crack_fraction", "1 % of cracks")):
         print(f"  sigma_ci           {th[key] / 1e6:8.1f} MPa ({name})")
     print(f"  sigma_cd           {th['cd_volumetric'] / 1e6:8.1f} MPa (2D volumetric reversal, "
           "ε_a + ε_l)")

@@ -333,12 +333,12 @@ def ldb_granite() -> Rock:
     # are not converged (+65-77 % and +23-34 % at this resolution, docs/validation.md)
     radius_min = 0.191 * MM
     minerals = (
-        Mineral("quartz", 0.31, GrainSize(1.0 * MM, 3.0 * MM), 2650.0, bond(77.31e9), "#d9d9d9"),
-        Mineral("k-feldspar", 0.27, GrainSize(2.0 * MM, 4.0 * MM), 2560.0, bond(53.82e9),
+        Mineral("quartz", 0.31, GrainSize(1.0 * MM, 3.0 * MM), 2650.0, bond(154.62e9), "#d9d9d9"),
+        Mineral("k-feldspar", 0.27, GrainSize(2.0 * MM, 4.0 * MM), 2560.0, bond(107.64e9),
                 "#e8a27c"),
-        Mineral("plagioclase", 0.38, GrainSize(1.5 * MM, 3.5 * MM), 2680.0, bond(64.71e9),
+        Mineral("plagioclase", 0.38, GrainSize(1.5 * MM, 3.5 * MM), 2680.0, bond(129.42e9),
                 "#f4f1e1"),
-        Mineral("biotite", 0.04, GrainSize(0.9 * MM, 1.5 * MM), 3000.0, bond(27.36e9), "#3b3024"),
+        Mineral("biotite", 0.04, GrainSize(0.9 * MM, 1.5 * MM), 3000.0, bond(54.72e9), "#3b3024"),
     )
     notes = {
         "fractions": "quartz 31 %, K-feldspar 27 %, plagioclase 38 %, mica (biotite) 4 %: Zhao "
@@ -358,11 +358,11 @@ def ldb_granite() -> Rock:
                    "parameter: not calibrated, so the packings stay the same)",
         "bond": "Ē* in proportion to the mineral moduli (quartz 95.6, K-feldspar 66.6, "
                 "plagioclase 80.0, biotite 33.8 GPa: handbook values, e.g. Mavko et al., The "
-                "Rock Physics Handbook), area-weighted mean 64.2 GPa; k̄n/k̄s = 1.25, σ̄c = c̄ = "
+                "Rock Physics Handbook), area-weighted mean 128.4 GPa; k̄n/k̄s = 1.25, σ̄c = c̄ = "
                 "373 MPa, φ̄ = 0, λ̄ = 1: calibrated (see calibration); the same strengths for "
                 "every mineral (no source gives per-mineral bond strengths)",
-        "joint": "sj_kn = 1.2639e14 Pa/m (1.035 × Ē*/(2R_mean) of P&C's 62 GPa), sj_ks = "
-                 "sj_kn/1.25, sj_ten = 16.75 MPa, sj_coh = 335 MPa, sj_fa = 30°, sj_fric = "
+        "joint": "sj_kn = 6.3195e13 Pa/m (0.5175 × Ē*/(2R_mean) of P&C's 62 GPa), sj_ks = "
+                 "sj_kn/1.25, sj_ten = 14.2375 MPa, sj_coh = 335 MPa, sj_fa = 30°, sj_fric = "
                  "0.9, no dilation: calibrated (see calibration); one set for every grain "
                  "boundary, as in Liu et al.",
         "calibration": "2026-12-14 (docs/validation.md). First gbmpp calibrate at R_min 0.27 mm "
@@ -371,12 +371,15 @@ def ldb_granite() -> Rock:
                        "1.25, σ̄c = c̄ = 600 MPa, sj 35/350 MPa, sj_fa 30°, μ_sj 0.9): UCS, E, ν "
                        "and σcd/σc met, BTS 19.9 MPa. Then, at R_min 0.191 mm (sj_kn, sj_ks ×√2 "
                        "to keep the joint stiffness per contact), by hand from two-seed runs: "
-                       "stiffness ×0.9 for E and sj_ten ×0.5 (33.5 → 16.75 MPa) for BTS. "
+                       "stiffness ×0.9 for E and sj_ten ×0.5 (33.5 → 16.75 MPa) for BTS (ν "
+                       "0.391 on five seeds). Then grains ×2 stiffer and boundaries ×2 softer "
+                       "(Ē* ×2, sj_kn and sj_ks ×0.5: E held, boundary cracking before half the "
+                       "peak halved, ν down) and sj_ten ×0.85 (16.75 → 14.2375 MPa) for BTS. "
                        "Five-seed table in docs/validation.md",
     }
     # sj_ks = sj_kn/1.25 to five figures, as the calibration runs had it
-    joint = SmoothJoint(sj_kn=1.2639e14, sj_ks=1.01111e14, sj_fric=0.9, sj_da=0.0,
-                        sj_ten=16.75e6, sj_coh=335e6, sj_fa=30.0)
+    joint = SmoothJoint(sj_kn=6.3195e13, sj_ks=5.05555e13, sj_fric=0.9, sj_da=0.0,
+                        sj_ten=14.2375e6, sj_coh=335e6, sj_fa=30.0)
     return Rock("ldb-granite", minerals, joint, LinearContact(62e9, 2.5, 0.5), radius_min,
                 notes=notes)
 

@@ -919,7 +919,7 @@ def test_thresholds_on_random_curves(h: tuple[list[np.ndarray], dict[str, Any]])
     for key, value in t.as_dict().items():
         assert not math.isinf(value), key  # finite, or NaN where documented
     for key in ("ci_crack_onset", "ci_crack_fraction", "ci_lsr", "ci_cvs", "cd_volumetric",
-                "cd_axisymmetric"):
+                "cd_axisymmetric", "ci_lsr_area"):
         value = getattr(t, key)
         assert math.isnan(value) or value in s1, key  # a stress on the curve
     assert math.isfinite(t.cd_volumetric) and math.isfinite(t.cd_axisymmetric)

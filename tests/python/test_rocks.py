@@ -27,7 +27,7 @@ def test_ldb_preset_is_valid_and_sourced():
         ratio = m.bond.pb_emod / rock.minerals[0].bond.pb_emod
         assert ratio == pytest.approx(moduli[m.name] / moduli["quartz"], rel=2e-3), m.name
     mean = sum(m.fraction * m.bond.pb_emod for m in rock.minerals)
-    assert mean == pytest.approx(64.2e9, rel=1e-3)  # the note's area-weighted mean
+    assert mean == pytest.approx(128.4e9, rel=1e-3)  # the note's area-weighted mean
     assert rocks.get("ldb-granite") == rock
 
 

@@ -186,6 +186,8 @@ def test_cli_sweep_writes_the_table(tmp_path, capsys):
         assert t.peak_stress == float(r["peak_stress_pa"]) == np.max(h["axial_stress"])
         assert t.cd_volumetric == float(r["cd_pa"])
         assert t.cd_axisymmetric == float(r["cd_axisymmetric_pa"])
+        for key in ("ci_lsr", "ci_lsr_area"):  # NaN where a curve has no departure: equal too
+            np.testing.assert_equal(getattr(t, key), float(r[f"{key}_pa"]))
     assert main(["sweep", str(tmp_path / "missing.toml"), "--out", str(out)]) == 1
     assert "sweep file" in capsys.readouterr().err
 

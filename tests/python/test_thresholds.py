@@ -43,8 +43,13 @@ def test_thresholds_on_a_synthetic_curve():
     # crack count: the first crack, and 1 % of the count at peak: σci + (σc − σci)·√0.01
     assert t.ci_crack_onset == pytest.approx(CI + (PEAK - CI) * np.sqrt(1 / 1000), abs=step)
     assert t.ci_crack_fraction == pytest.approx(CI + (PEAK - CI) * 0.1, abs=step)
-    # LSR's chord to σcd touches the curve's slope at σci + (σcd − σci)²/(2σcd): its own bias
-    assert t.ci_lsr == pytest.approx(CI + (CD - CI) ** 2 / (2 * CD), abs=2 * step)
+    # LSR's chord to a σcd D is parallel to the curve at σci + (D − σci)²/(2D): its own bias.
+    # The lab's chord ends at the lab's σcd (the reversal of ε_a + 2ε_l, next test), the 2D
+    # variant at the area strain's reversal
+    assert t.ci_lsr == pytest.approx(CI + (t.cd_axisymmetric - CI) ** 2
+                                     / (2 * t.cd_axisymmetric), abs=2 * step)
+    assert t.ci_lsr_area == pytest.approx(CI + (CD - CI) ** 2 / (2 * CD), abs=2 * step)
+    assert CI < t.ci_lsr < t.ci_lsr_area
 
 
 def test_lab_volumetric_strain_turns_where_the_lateral_ratio_reaches_one_half():
@@ -92,5 +97,5 @@ def test_biaxial_curve_uses_the_deviator():
     conf = analyse_compression(ea, el, s + sigma3, cracks, confinement=sigma3)
     assert conf.E == pytest.approx(base.E, rel=1e-9) and conf.nu == pytest.approx(base.nu)
     for key in ("ci_crack_onset", "ci_crack_fraction", "ci_lsr", "cd_volumetric", "ci_cvs",
-                "cd_axisymmetric"):
+                "cd_axisymmetric", "ci_lsr_area"):
         assert getattr(conf, key) == pytest.approx(getattr(base, key) + sigma3, rel=1e-9), key

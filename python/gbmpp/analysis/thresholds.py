@@ -11,7 +11,9 @@ Every method's value is reported under its name:
 - ``ci_crack_onset`` — σ1 at the first crack; ``ci_crack_fraction`` — σ1 where the crack count
   first reaches a fraction (default 1 %) of the count at peak.
 - ``ci_lsr`` — lateral strain response (Nicksiar & Martin 2012): the chord from the origin to
-  the point at σcd on σ1–ε_l; CI at the largest lateral-strain departure from it.
+  the point at the laboratory's σcd (``cd_axisymmetric``) on σ1–ε_l; CI at the largest
+  lateral-strain departure from it. ``ci_lsr_area`` draws the chord to the 2D ``cd_volumetric``
+  instead (gbmpp until 2026-12-14; docs/theory.md).
 - ``ci_cvs`` — crack volumetric strain (Martin & Chandler 1994): ε_v,crack = ε_v − ε_v,el; CI
   at the end of its flat portion, where it first departs from its level (the mean over 5–15 %
   of peak, past the platens' seating transient) by more than a fraction (default 2 %) of its
@@ -55,6 +57,7 @@ class Thresholds:
     ci_cvs: float
     cd_volumetric: float
     cd_axisymmetric: float  # Pa
+    ci_lsr_area: float  # Pa, LSR with the chord to cd_volumetric
 
     def as_dict(self) -> dict[str, float]:
         return {k: float(v) for k, v in asdict(self).items()}
@@ -172,7 +175,8 @@ def _analyse(ea: np.ndarray, el: np.ndarray, s1: np.ndarray, nc: np.ndarray, con
     ev = ea + el
     cd_i = int(np.argmax(ev[: peak + 1]))
     cd = float(s1[cd_i])
-    cd_axi = float(s1[int(np.argmax((ev + el)[: peak + 1]))])  # ε_a + 2ε_l
+    cd_axi_i = int(np.argmax((ev + el)[: peak + 1]))  # ε_a + 2ε_l
+    cd_axi = float(s1[cd_axi_i])
 
     # crack counts
     onset_i = _first_crossing(nc[: peak + 1], 0.5)
@@ -183,13 +187,10 @@ def _analyse(ea: np.ndarray, el: np.ndarray, s1: np.ndarray, nc: np.ndarray, con
     # a departure below this strain is round-off, not cracking: no threshold then
     floor = NOISE_FLOOR * max(abs(ea[peak] - ea[0]), 1e-300)
 
-    # lateral strain response: departure from the chord origin → (ε_l(cd), σcd)
-    ci_lsr = float("nan")
-    if cd_i > 0 and dev[cd_i] > 0 and dev[cd_i] != dev[0]:  # a chord needs two distinct ends
-        ref = el[0] + (el[cd_i] - el[0]) * (dev[: cd_i + 1] - dev[0]) / (dev[cd_i] - dev[0])
-        gap = np.abs(ref - el[: cd_i + 1])
-        if np.all(np.isfinite(gap)) and np.max(gap) > floor:
-            ci_lsr = float(s1[int(np.argmax(gap))])
+    # lateral strain response: departure from the chord origin → (ε_l(cd), σcd); the lab's
+    # chord ends at its own σcd, the reversal of ε_a + 2ε_l
+    ci_lsr = _lsr(el, dev, s1, cd_axi_i, floor)
+    ci_lsr_area = _lsr(el, dev, s1, cd_i, floor)
 
     # crack volumetric strain
     # strains count from the start of axial loading, at constant σ3: Δε_v,el = (1 − ν)Δσ1/E
@@ -207,4 +208,16 @@ def _analyse(ea: np.ndarray, el: np.ndarray, s1: np.ndarray, nc: np.ndarray, con
             out = np.flatnonzero(depart > cvs_fraction * np.max(depart))
             ci_cvs = float(s1[out[0]])
     return Thresholds(float(s1[peak]), peak, e_mod, nu, ci_onset, ci_frac, ci_lsr, ci_cvs, cd,
-                      cd_axi)
+                      cd_axi, ci_lsr_area)
+
+
+def _lsr(el: np.ndarray, dev: np.ndarray, s1: np.ndarray, cd_i: int, floor: float) -> float:
+    """σ1 at the largest departure of ε_l from the chord origin → (ε_l, σ) at index cd_i; NaN
+    when the chord has no two distinct ends or the departure stays below `floor`."""
+    if not (cd_i > 0 and dev[cd_i] > 0 and dev[cd_i] != dev[0]):
+        return float("nan")
+    ref = el[0] + (el[cd_i] - el[0]) * (dev[: cd_i + 1] - dev[0]) / (dev[cd_i] - dev[0])
+    gap = np.abs(ref - el[: cd_i + 1])
+    if not (np.all(np.isfinite(gap)) and np.max(gap) > floor):
+        return float("nan")
+    return float(s1[int(np.argmax(gap))])

@@ -136,7 +136,7 @@ def finish_biaxial(state: TestState, reason: str) -> TestResult:
     summary = base_summary(state, cracks, reason, notes) | {
         "confinement_pa": confinement,
         "peak_stress_pa": th.peak_stress, "youngs_modulus_pa": th.E, "poisson_ratio": th.nu,
-        "crack_initiation_pa": th.ci_lsr, "crack_damage_pa": th.cd_volumetric,
+        "crack_initiation_pa": th.ci_lsr, "crack_damage_pa": th.cd_axisymmetric,
         "thresholds": th.as_dict(), "confinement_error_before_peak": held,
         "platen_imbalance_before_peak": imbalance(h, th.peak_index),
         "specimen": {"width_m": load.width0, "height_m": load.height0},

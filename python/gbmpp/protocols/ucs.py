@@ -24,7 +24,8 @@ from gbmpp.specimen import Specimen
 # LdB specimen before calibration, from bench/bench_ucs_error.py (bench/RESULTS.md): UCS +0.05 %,
 # E −0.01 %, in 33,800 steps against 79,400 at ε̇ = 1/s with PFC's safety 0.8 and damping 0.7.
 # On the calibrated presets (twice the strength) halving it moves UCS by −2.8 % (R_min 0.27 mm)
-# and −4.2 % (the current one, R_min 0.191 mm; bench/bench_rate_halving.py).
+# and −4.2 % (the second, R_min 0.191 mm; bench/bench_rate_halving.py; on it ε̇ 0.5/s moved UCS by
+# −1.9 % and −0.7 % on seeds 1 and 2, docs/validation.md).
 DEFAULT_STRAIN_RATE = 2.0  # 1/s
 DEFAULT_SAFETY = 0.95  # × the (conservative) stability bound
 DEFAULT_DAMPING = 0.3  # local damping while loading
@@ -76,7 +77,7 @@ def finish_ucs(state: TestState, reason: str) -> TestResult:
     cracks = cracks_since(load)
     summary = base_summary(state, cracks, reason, notes) | {
         "peak_stress_pa": th.peak_stress, "youngs_modulus_pa": th.E, "poisson_ratio": th.nu,
-        "crack_initiation_pa": th.ci_lsr, "crack_damage_pa": th.cd_volumetric,
+        "crack_initiation_pa": th.ci_lsr, "crack_damage_pa": th.cd_axisymmetric,
         "thresholds": th.as_dict(),
         "platen_imbalance_before_peak": imbalance(h, th.peak_index),
         "specimen": {"width_m": load.width0, "height_m": load.height0},
