@@ -49,10 +49,11 @@ def test_calibrated_ldb_meets_its_targets(ldb_two_seeds, quantity, low, high, sc
 def test_calibrate_recovers_a_perturbed_start(tmp_path):
     """The UCS of 300-disc specimens of the preset's micro-parameters (two seeds) as the target
     (± 5 %); from every strength ×0.6, a start that misses it by far, the calibration must meet
-    it again with every test complete, and the factor must come back to 1 within the band:
-    with the stiffnesses fixed every failure stress scales with the strengths (dimensional
-    analysis), so the solution is unique. (E and ν of such small specimens scatter by ±50 %
-    between seeds, too much to be targets here.)"""
+    it again with every test complete, moving the factor up from the start and not past the
+    truth's 1 by more than the band. (UCS is not proportional to the strengths: by dimensional
+    analysis UCS/strength depends on strength/stiffness, which the factor changes, and on the
+    friction, which it does not; on the current preset a factor of 0.86 already meets the band.
+    E and ν of such small specimens scatter by ±50 % between seeds, too much to be targets.)"""
     size = {"width": 0.012, "height": 0.024, "diameter": 0.02}  # every mineral has a grain
     preset = rocks.ldb_granite()
     rock = dataclasses.replace(tiny_rock(), joint=preset.joint, minerals=tuple(
@@ -76,4 +77,4 @@ def test_calibrate_recovers_a_perturbed_start(tmp_path):
     assert first["measured"]["ucs"] < 0.8 * truth["ucs"]  # a real perturbation
     assert res["converged"], [r["measured"]["ucs"] for r in res["rounds"]]
     assert res["best"]["measured"]["failed"] == []
-    assert res["best"]["factors"]["strength"] == pytest.approx(1.0, abs=0.05)
+    assert 0.6 < res["best"]["factors"]["strength"] <= 1.05
