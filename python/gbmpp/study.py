@@ -38,9 +38,9 @@ from gbmpp.sweep import TESTS, Task, group_stats
 # quantities summarised per case (the row columns of gbmpp.sweep.result_row)
 STUDY_COLUMNS = ("H", "mean_grain_size_m", "peak_stress_pa", "youngs_modulus_pa",
                  "poisson_ratio", "ci_lsr_pa", "ci_lsr_area_pa", "ci_cvs_pa",
-                 "ci_crack_fraction_pa", "cd_pa",
-                 "cd_axisymmetric_pa", "tensile_strength_pa", "cracks_at_peak_intragrain",
-                 "cracks_at_peak_grain_boundary", "cracks_intragrain", "cracks_grain_boundary")
+                 "ci_crack_fraction_pa", "cd_pa", "cd_axisymmetric_pa", "tensile_strength_pa",
+                 "cracks_at_peak_intragrain", "cracks_at_peak_grain_boundary",
+                 "cracks_intragrain", "cracks_grain_boundary")
 FITTED = ("ci_lsr_pa", "cd_pa", "cd_axisymmetric_pa", "peak_stress_pa", "youngs_modulus_pa",
           "tensile_strength_pa")
 
