@@ -36,8 +36,8 @@ from gbmpp.rocks import Rock
 from gbmpp.sweep import TESTS, Task, group_stats
 
 # quantities summarised per case (the row columns of gbmpp.sweep.result_row)
-STUDY_COLUMNS = ("H", "mean_grain_size_m", "peak_stress_pa", "youngs_modulus_pa",
-                 "poisson_ratio", "ci_lsr_pa", "ci_lsr_area_pa", "ci_cvs_pa",
+STUDY_COLUMNS = ("H", "mean_grain_size_m", "n_grains", "n_joints", "peak_stress_pa",
+                 "youngs_modulus_pa", "poisson_ratio", "ci_lsr_pa", "ci_lsr_area_pa", "ci_cvs_pa",
                  "ci_crack_fraction_pa", "cd_pa", "cd_axisymmetric_pa", "tensile_strength_pa",
                  "cracks_at_peak_intragrain", "cracks_at_peak_grain_boundary",
                  "cracks_intragrain", "cracks_grain_boundary")
@@ -225,7 +225,8 @@ def plot_study(summary: Mapping[str, Any], path: str | Path) -> Path:
 
 
 # (column, header, scale) of the markdown tables
-_MD_UCS = (("H", "H (realised)", 1.0), ("peak_stress_pa", "σc, MPa", 1e6),
+_MD_UCS = (("H", "H (realised)", 1.0), ("n_joints", "grain-boundary contacts", 1.0),
+           ("peak_stress_pa", "σc, MPa", 1e6),
            ("ci_lsr_pa", "σci LSR, MPa", 1e6), ("cd_pa", "σcd (ε_a + ε_l), MPa", 1e6),
            ("cd_axisymmetric_pa", "σcd (ε_a + 2ε_l), MPa", 1e6),
            ("youngs_modulus_pa", "E, GPa", 1e9), ("poisson_ratio", "ν", 1.0),

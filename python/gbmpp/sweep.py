@@ -66,6 +66,7 @@ def result_row(task: Task, summary: Mapping[str, Any], history: Mapping[str, np.
         "name": task.name, "test": task.test, "seed": task.seed, **dict(task.labels),
         "status": "ok", "error": "",
         "n_particles": summary["n_particles"], "n_grains": summary["n_grains"],
+        "n_bonds": summary["n_bonds"], "n_joints": summary["n_joints"],
         "H": summary["heterogeneity_index"], "mean_grain_size_m": summary["mean_grain_size_m"],
         "peak_stress_pa": summary["peak_stress_pa"],
         "youngs_modulus_pa": summary.get("youngs_modulus_pa", math.nan),

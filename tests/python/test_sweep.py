@@ -66,6 +66,9 @@ def test_local_pool_keeps_every_task_in_order(local_rows):
         assert r["peak_stress_pa"] > 0 and r["case"] == "a"
         assert r["cracks_at_peak_intragrain"] + r["cracks_at_peak_grain_boundary"] <= r[
             "cracks_total"]
+        # a bond or a joint breaks once: each family's cracks are bounded by its contacts
+        assert 0 < r["cracks_intragrain"] <= r["n_bonds"]
+        assert r["cracks_grain_boundary"] <= r["n_joints"] and r["n_joints"] > 0
 
 
 def test_rows_do_not_depend_on_where_a_task_ran(local_rows):

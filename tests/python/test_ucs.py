@@ -15,8 +15,9 @@ from gbmpp.protocols.platens import HISTORY_KEYS
 from gbmpp.results import TestResult
 from gbmpp.specimen import make_specimen
 
-SUMMARY_KEYS = {"test", "rock", "seed", "n_particles", "n_grains", "heterogeneity_index",
-                "mean_grain_size_m", "peak_stress_pa", "youngs_modulus_pa", "poisson_ratio",
+SUMMARY_KEYS = {"test", "rock", "seed", "n_particles", "n_grains", "n_bonds", "n_joints",
+                "heterogeneity_index", "mean_grain_size_m", "peak_stress_pa",
+                "youngs_modulus_pa", "poisson_ratio",
                 "crack_initiation_pa", "crack_damage_pa", "cracks", "thresholds", "steps",
                 "wall_time_s", "gbmpp_version"}
 

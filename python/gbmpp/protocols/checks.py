@@ -129,6 +129,7 @@ def base_summary(state: TestState, cracks: dict[str, np.ndarray], reason: str,
     return {
         "test": test, "rock": spec.rock.name, "seed": spec.seed,
         "n_particles": spec.n_particles, "n_grains": spec.n_grains,
+        "n_bonds": spec.n_bonds, "n_joints": spec.n_joints,  # at genesis
         "heterogeneity_index": spec.heterogeneity_index,
         "mean_grain_size_m": spec.mean_grain_size,
         "cracks": {"total": int(len(fam)), "tensile": int(np.sum(mode == 1)),
