@@ -108,7 +108,8 @@ def _specimen_args(p: argparse.ArgumentParser, shape: str, test: bool = True) ->
                    help="seconds between checkpoints to OUT/checkpoint.h5 (default 600)")
 
 
-def _parser() -> argparse.ArgumentParser:
+def build_parser() -> argparse.ArgumentParser:
+    """The `gbmpp` argument parser (every command, its flags and their defaults)."""
     ap = argparse.ArgumentParser(prog="gbmpp", description="grain-based model of brittle rock")
     ap.add_argument("--version", action="version", version=f"gbmpp {gbmpp.__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
@@ -293,7 +294,7 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
+    args = build_parser().parse_args(argv)
     try:
         return _run(args)
     except (ValueError, OSError) as err:

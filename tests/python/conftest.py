@@ -67,3 +67,8 @@ def small_rock():
     minerals = tuple(dataclasses.replace(m, grain_size=GrainSize(*s), bond=bond)
                      for m, s in zip(rock.minerals, sizes, strict=True))
     return dataclasses.replace(rock, minerals=minerals, radius_min=0.4e-3, joint=joint)
+
+
+def pytest_addoption(parser):
+    parser.addoption("--update-golden", action="store_true", default=False,
+                     help="rewrite the golden files of tests/data/golden (then review the diff)")
