@@ -1,41 +1,59 @@
-# The README's two commands. Both install what is missing (Debian packages, then pip), then build.
+# The README's two commands. Both install what is missing (Debian packages, then a project
+# virtual environment in .venv with pip), then build. Debian's and Ubuntu's own Python refuse
+# `pip install` outside a virtual environment (PEP 668), so everything goes into .venv.
 SHELL := /bin/bash
-PYTHON ?= python3
-APT_PACKAGES := libeigen3-dev libhdf5-dev libgtest-dev cmake g++ make
+VENV ?= .venv
+PY := $(VENV)/bin/python
+APT_PACKAGES := libeigen3-dev libhdf5-dev libgtest-dev cmake g++ make clang-format
 BUILD_DIR := build/cpp
+CPP_SOURCES = $(shell find cpp tests/cpp -name '*.cpp' -o -name '*.hpp')
 
-.PHONY: demo test deps install cpp-test py-test lint bench clean
+.PHONY: demo test deps venv install install-test cpp-test lint py-test bench clean
 
 deps:
 	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	python3 -c 'import ensurepip' >/dev/null 2>&1 || missing="$$missing python3-venv"; \
 	if [ -n "$$missing" ]; then \
 	  echo "installing Debian packages:$$missing"; \
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
 	fi
 
-install: deps
-	$(PYTHON) -m pip install -q --upgrade pip >/dev/null 2>&1 || true
-	$(PYTHON) -m pip install -q ".[test]"
+$(PY): | deps
+	python3 -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+
+venv: $(PY)
+
+# the demo needs only the package; the tests add pytest, ruff, import-linter, mypy, hypothesis, dask
+install: deps venv
+	$(PY) -m pip install -q .
+
+install-test: deps venv
+	$(PY) -m pip install -q ".[test]"
 
 demo: install
-	$(PYTHON) -m gbmpp.demo
+	$(VENV)/bin/gbmpp demo
 
 cpp-test: deps
-	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Developer >/dev/null || \
+	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Developer >/dev/null 2>&1 || \
 	  cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Developer >/dev/null
 	cmake --build $(BUILD_DIR) -j2
 	cd $(BUILD_DIR) && ctest --output-on-failure -j2
 
-lint:
-	$(PYTHON) -m ruff check python tests bench
+lint: install-test
+	$(PY) -m ruff check python tests bench
+	$(PY) -m ruff format --check python tests bench
+	$(VENV)/bin/lint-imports
+	$(PY) -m mypy
+	clang-format --dry-run --Werror $(CPP_SOURCES)
 
-py-test: install
-	$(PYTHON) -m pytest -q
+py-test: install-test
+	$(PY) -m pytest -q
 
-test: install cpp-test lint py-test
+test: install-test cpp-test lint py-test
 
 bench: install
-	$(PYTHON) bench/bench_step.py
+	$(PY) bench/bench_step.py
 
 clean:
 	rm -rf build

@@ -10,7 +10,7 @@ import time
 from pathlib import Path
 
 from gbmpp import rocks
-from gbmpp.specimen import make_specimen
+from gbmpp.genesis.specimen import make_specimen
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_step import header  # noqa: E402  (a sibling script, not a package)
@@ -26,21 +26,34 @@ def main() -> None:
     print(header())
     for seed in args.seeds:
         t0 = time.perf_counter()
-        spec = make_specimen(rocks.ldb_granite(), width=args.width, height=args.height,
-                             seed=seed, threads=args.threads)
+        spec = make_specimen(
+            rocks.ldb_granite(),
+            width=args.width,
+            height=args.height,
+            seed=seed,
+            threads=args.threads,
+        )
         wall = time.perf_counter() - t0
         s = spec.summary()
         worst = max(abs(f["realised"] - f["requested"]) for f in s["area_fractions"].values())
-        print(json.dumps({
-            "seed": seed, "wall_s": round(wall, 1), "n_particles": s["n_particles"],
-            "n_grains": s["n_grains"], "steps": spec.packing.steps,
-            "porosity": round(s["porosity"], 4),
-            "stress_mpa": [round(x / 1e6, 4) for x in s["genesis_stress_pa"]],
-            "floaters": s["floaters"],
-            "contacts_per_particle": round(s["contacts_per_particle"], 3),
-            "worst_fraction_error": round(worst, 4),
-            "H_design": round(s["heterogeneity"]["design"]["H"], 4),
-            "H_realised": round(s["heterogeneity"]["realised"]["H"], 4)}))
+        print(
+            json.dumps(
+                {
+                    "seed": seed,
+                    "wall_s": round(wall, 1),
+                    "n_particles": s["n_particles"],
+                    "n_grains": s["n_grains"],
+                    "steps": spec.packing.steps,
+                    "porosity": round(s["porosity"], 4),
+                    "stress_mpa": [round(x / 1e6, 4) for x in s["genesis_stress_pa"]],
+                    "floaters": s["floaters"],
+                    "contacts_per_particle": round(s["contacts_per_particle"], 3),
+                    "worst_fraction_error": round(worst, 4),
+                    "H_design": round(s["heterogeneity"]["design"]["H"], 4),
+                    "H_realised": round(s["heterogeneity"]["realised"]["H"], 4),
+                }
+            )
+        )
 
 
 if __name__ == "__main__":

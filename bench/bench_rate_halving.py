@@ -26,21 +26,34 @@ def main() -> None:
     print(header(f"{args.threads} threads"))
     rows = []
     for rate in (DEFAULT_STRAIN_RATE, DEFAULT_STRAIN_RATE / 2):
-        spec = make_specimen(rocks.ldb_granite(), seed=args.seed, threads=args.threads,
-                             packing_cache=args.cache)
+        spec = make_specimen(
+            rocks.ldb_granite(), seed=args.seed, threads=args.threads, packing_cache=args.cache
+        )
         t0 = time.perf_counter()
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             s = ucs(spec, strain_rate=rate).summary
         th = s["thresholds"]
-        rows.append((rate, s["steps"], time.perf_counter() - t0, th["peak_stress"], th["E"],
-                     th["nu"], th["ci_lsr"], th["ci_crack_fraction"], th["cd_volumetric"]))
-    print("| ε̇, 1/s | steps | wall s | UCS MPa | E GPa | ν | σci LSR MPa | σci 1 % MPa | "
-          "σcd MPa |")
+        rows.append(
+            (
+                rate,
+                s["steps"],
+                time.perf_counter() - t0,
+                th["peak_stress"],
+                th["E"],
+                th["nu"],
+                th["ci_lsr"],
+                th["ci_crack_fraction"],
+                th["cd_volumetric"],
+            )
+        )
+    print("| ε̇, 1/s | steps | wall s | UCS MPa | E GPa | ν | σci LSR MPa | σci 1 % MPa | σcd MPa |")
     print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
-        print(f"| {r[0]:g} | {r[1]} | {r[2]:.0f} | {r[3] / 1e6:.2f} | {r[4] / 1e9:.2f} | "
-              f"{r[5]:.3f} | {r[6] / 1e6:.1f} | {r[7] / 1e6:.1f} | {r[8] / 1e6:.1f} |")
+        print(
+            f"| {r[0]:g} | {r[1]} | {r[2]:.0f} | {r[3] / 1e6:.2f} | {r[4] / 1e9:.2f} | "
+            f"{r[5]:.3f} | {r[6] / 1e6:.1f} | {r[7] / 1e6:.1f} | {r[8] / 1e6:.1f} |"
+        )
     a, b = rows
     for name, k in (("UCS", 3), ("E", 4), ("nu", 5), ("ci_lsr", 6), ("ci_1%", 7), ("cd", 8)):
         print(f"halving the rate changes {name} by {100 * (b[k] / a[k] - 1):+.2f} %")

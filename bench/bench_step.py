@@ -33,8 +33,12 @@ def cpu_name() -> str:
 
 def header(extra: str = "") -> str:
     """The first line of every benchmark's output: date, CPU, cores, commit, then `extra`."""
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=Path(__file__).parent,
-                            capture_output=True, text=True).stdout.strip()
+    commit = subprocess.run(
+        ["git", "rev-parse", "--short", "HEAD"],
+        cwd=Path(__file__).parent,
+        capture_output=True,
+        text=True,
+    ).stdout.strip()
     line = f"# {time.strftime('%Y-%m-%d')} {cpu_name()} {os.cpu_count()} cpus, commit {commit}"
     return f"{line}, {extra}" if extra else line
 
@@ -80,8 +84,9 @@ def bonded_discs(pos: np.ndarray, a: float, threads: int, gap: float) -> gbmpp.S
     sim = gbmpp.Simulation(damping=0.7, num_threads=threads)
     sim.add_discs(pos, 0.5 * a, 2650.0)
     sim.set_linear(emod=1e9, kratio=2.5, fric=0.5)
-    sim.bond_contacts(gbmpp.ParallelBond(pb_emod=1e9, pb_kratio=2.5, pb_ten=1e12, pb_coh=1e12),
-                      gap=gap)
+    sim.bond_contacts(
+        gbmpp.ParallelBond(pb_emod=1e9, pb_kratio=2.5, pb_ten=1e12, pb_coh=1e12), gap=gap
+    )
     return sim
 
 
@@ -102,8 +107,12 @@ def main() -> None:
     args = ap.parse_args()
     print(header(f"openmp {gbmpp.has_openmp}"))
     scenes = (
-        ("granular", granular_scene, "contacts",
-         lambda s: np.count_nonzero(s.contacts()["fn"] > 0)),
+        (
+            "granular",
+            granular_scene,
+            "contacts",
+            lambda s: np.count_nonzero(s.contacts()["fn"] > 0),
+        ),
         ("bonded", bonded_scene, "bonds", lambda s: s.bonds()["state"].size),
     )
     for name, make, what, count in scenes:
@@ -111,9 +120,12 @@ def main() -> None:
             sim = make(args.nx, args.ny, threads)
             sim._core.track_energy = args.energy
             rate = measure(sim, args.steps, args.warmup)
-            print(f"{name} N={sim.n_particles} threads={threads} steps={args.steps} "
-                  f"{what}/particle={count(sim) / sim.n_particles:.2f} "
-                  f"particle-steps/s={rate / 1e6:.2f} M")
+            print(
+                f"{name} N={sim.n_particles} threads={threads} steps={args.steps} "
+                f"{what}/particle={count(sim) / sim.n_particles:.2f} "
+                f"particle-steps/s={rate / 1e6:.2f} M"
+            )
+
 
 if __name__ == "__main__":
     main()

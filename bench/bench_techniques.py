@@ -20,7 +20,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_step import bonded_discs, lattice, measure  # noqa: E402
 from bench_ucs_error import specimen_file  # noqa: E402
-from gbmpp.checkpoint import load_specimen  # noqa: E402
+from gbmpp.io.specimen_file import load_specimen  # noqa: E402
 from gbmpp.protocols.platens import Loading  # noqa: E402
 
 
@@ -33,12 +33,14 @@ def sort_ablation(steps: int) -> None:
         before = measure(sim, steps, 100)
         sim.sort_spatially()
         after = measure(sim, steps, 100)
-        print(f"sort  N={len(pos):6d}  random order {before / 1e6:6.2f} M  sorted "
-              f"{after / 1e6:6.2f} M particle-steps/s  ({after / before:.2f}x)", flush=True)
+        print(
+            f"sort  N={len(pos):6d}  random order {before / 1e6:6.2f} M  sorted "
+            f"{after / 1e6:6.2f} M particle-steps/s  ({after / before:.2f}x)",
+            flush=True,
+        )
 
 
-def loaded_specimen(path: Path, threads: int, skin: float | None = None,
-                    energy: bool = False):
+def loaded_specimen(path: Path, threads: int, skin: float | None = None, energy: bool = False):
     spec = load_specimen(path, threads=threads)
     sim = spec.sim
     if skin is not None:
@@ -59,14 +61,20 @@ def specimen_runs(path: Path, steps: int) -> None:
         t0 = time.perf_counter()
         sim.run(steps)
         rate = sim.n_particles * steps / (time.perf_counter() - t0)
-        print(f"skin {skin:4.2f} R_min  {rate / 1e6:6.2f} M particle-steps/s, "
-              f"{sim._core.n_rebuilds - r0} rebuilds in {steps} steps", flush=True)
+        print(
+            f"skin {skin:4.2f} R_min  {rate / 1e6:6.2f} M particle-steps/s, "
+            f"{sim._core.n_rebuilds - r0} rebuilds in {steps} steps",
+            flush=True,
+        )
     for threads in (1, 2):
         for energy in (False, True):
             sim = loaded_specimen(path, threads, energy=energy)
             rate = measure(sim, steps, 500)
-            print(f"threads {threads}  energy tracking {'on ' if energy else 'off'}  "
-                  f"{rate / 1e6:6.2f} M particle-steps/s", flush=True)
+            print(
+                f"threads {threads}  energy tracking {'on ' if energy else 'off'}  "
+                f"{rate / 1e6:6.2f} M particle-steps/s",
+                flush=True,
+            )
 
 
 def main() -> None:

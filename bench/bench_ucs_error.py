@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from gbmpp import make_specimen, rocks
-from gbmpp.checkpoint import load_specimen, save_specimen
+from gbmpp.io.specimen_file import load_specimen, save_specimen
 from gbmpp.protocols import ucs
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -35,15 +35,23 @@ def specimen_file(width: float, height: float, seed: int) -> Path:
     if not path.exists():
         CACHE.mkdir(exist_ok=True)
         t0 = time.perf_counter()
-        spec = make_specimen(rocks.ldb_granite(), width=width, height=height, seed=seed,
-                             progress=True)
+        spec = make_specimen(
+            rocks.ldb_granite(), width=width, height=height, seed=seed, progress=True
+        )
         print(f"# genesis {spec.n_particles} discs in {time.perf_counter() - t0:.0f} s")
         save_specimen(spec, path)
     return path
 
 
-def run(path: Path, *, rate: float, safety: float = 0.8, damping: float = 0.7,
-        density: str = "none", threads: int = 2) -> dict[str, float]:
+def run(
+    path: Path,
+    *,
+    rate: float,
+    safety: float = 0.8,
+    damping: float = 0.7,
+    density: str = "none",
+    threads: int = 2,
+) -> dict[str, float]:
     spec = load_specimen(path, threads=threads)
     sim = spec.sim
     sim._core.safety = safety
@@ -60,9 +68,16 @@ def run(path: Path, *, rate: float, safety: float = 0.8, damping: float = 0.7,
         res = ucs(spec, strain_rate=rate)
     s = res.summary
     imb = s["platen_imbalance_before_peak"] or {"p95": float("nan")}
-    return {"wall_s": time.perf_counter() - t0, "steps": s["steps"], "n": s["n_particles"],
-            "ucs": s["peak_stress_pa"], "e": s["youngs_modulus_pa"], "nu": s["poisson_ratio"],
-            "imbalance_p95": imb["p95"], "cracks": s["cracks"]["total"]}
+    return {
+        "wall_s": time.perf_counter() - t0,
+        "steps": s["steps"],
+        "n": s["n_particles"],
+        "ucs": s["peak_stress_pa"],
+        "e": s["youngs_modulus_pa"],
+        "nu": s["poisson_ratio"],
+        "imbalance_p95": imb["p95"],
+        "cracks": s["cracks"]["total"],
+    }
 
 
 VARIANTS = [
@@ -82,8 +97,10 @@ VARIANTS = [
     ("rate 1.5/s, safety 0.95", {"rate": 1.5, "safety": 0.95}),
     ("rate 1.5/s, safety 0.95, damping 0.5", {"rate": 1.5, "safety": 0.95, "damping": 0.5}),
     ("rate 1/s, safety 0.95, PFC-style", {"rate": 1.0, "safety": 0.95, "density": "pfc"}),
-    ("rate 1/s, safety 0.95, damp 0.5, PFC", {"rate": 1.0, "safety": 0.95, "damping": 0.5,
-                                              "density": "pfc"}),
+    (
+        "rate 1/s, safety 0.95, damp 0.5, PFC",
+        {"rate": 1.0, "safety": 0.95, "damping": 0.5, "density": "pfc"},
+    ),
     ("rate 2/s, safety 0.95, damping 0.5", {"rate": 2.0, "safety": 0.95, "damping": 0.5}),
     ("rate 2.5/s, safety 0.95, damping 0.5", {"rate": 2.5, "safety": 0.95, "damping": 0.5}),
     ("rate 3/s, safety 0.95, damping 0.5", {"rate": 3.0, "safety": 0.95, "damping": 0.5}),
@@ -97,24 +114,33 @@ def main() -> None:
     ap.add_argument("--height", type=float, default=0.10)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--only", nargs="*", default=None,
-                    help="variant numbers to run (0 = the reference); differences are then "
-                         "against the first one run")
+    ap.add_argument(
+        "--only",
+        nargs="*",
+        default=None,
+        help="variant numbers to run (0 = the reference); differences are then "
+        "against the first one run",
+    )
     args = ap.parse_args()
     print(header(f"{args.threads} threads"))
     path = specimen_file(args.width, args.height, args.seed)
     ref = None
-    print(f"{'variant':34s} {'N':>6s} {'steps':>7s} {'wall s':>7s} {'UCS MPa':>8s} {'dUCS %':>7s} "
-          f"{'E GPa':>6s} {'dE %':>6s} {'nu':>6s} {'imb p95':>8s} {'cracks':>6s}")
+    print(
+        f"{'variant':34s} {'N':>6s} {'steps':>7s} {'wall s':>7s} {'UCS MPa':>8s} {'dUCS %':>7s} "
+        f"{'E GPa':>6s} {'dE %':>6s} {'nu':>6s} {'imb p95':>8s} {'cracks':>6s}"
+    )
     for k, (name, kw) in enumerate(VARIANTS):
         if args.only is not None and str(k) not in args.only:
             continue
         m = run(path, threads=args.threads, **kw)
         ref = ref or m
-        print(f"{name:34s} {m['n']:6d} {m['steps']:7d} {m['wall_s']:7.1f} {m['ucs'] / 1e6:8.2f} "
-              f"{100 * (m['ucs'] / ref['ucs'] - 1):+7.2f} {m['e'] / 1e9:6.2f} "
-              f"{100 * (m['e'] / ref['e'] - 1):+6.2f} {m['nu']:6.3f} {m['imbalance_p95']:8.2e} "
-              f"{m['cracks']:6d}", flush=True)
+        print(
+            f"{name:34s} {m['n']:6d} {m['steps']:7d} {m['wall_s']:7.1f} {m['ucs'] / 1e6:8.2f} "
+            f"{100 * (m['ucs'] / ref['ucs'] - 1):+7.2f} {m['e'] / 1e9:6.2f} "
+            f"{100 * (m['e'] / ref['e'] - 1):+6.2f} {m['nu']:6.3f} {m['imbalance_p95']:8.2e} "
+            f"{m['cracks']:6d}",
+            flush=True,
+        )
 
 
 if __name__ == "__main__":

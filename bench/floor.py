@@ -61,15 +61,21 @@ def main() -> None:
     flops = (nc * CONTACT_F + nb * BOND_F + 2 * (nc + nb) * ENTRY_F) / n + PARTICLE_F
     working = per * n
     print(f"N {n}, {nc / n:.2f} contact candidates and {nb / n:.2f} bonds per particle")
-    print(f"model: {per:.0f} B and {flops:.0f} flops per particle-step; working set "
-          f"{working / 1e6:.1f} MB")
-    print(f"measured: {rate / 1e6:.2f} M particle-steps/s on 1 thread = "
-          f"{rate * per / 1e9:.1f} GB/s, {rate * flops / 1e9:.2f} GFlop/s")
+    print(
+        f"model: {per:.0f} B and {flops:.0f} flops per particle-step; working set "
+        f"{working / 1e6:.1f} MB"
+    )
+    print(
+        f"measured: {rate / 1e6:.2f} M particle-steps/s on 1 thread = "
+        f"{rate * per / 1e9:.1f} GB/s, {rate * flops / 1e9:.2f} GFlop/s"
+    )
     for label, size in (("working-set size", int(working)), ("1 GB (DRAM)", 1 << 30)):
         bw = bandwidth(size, repeats=20 if size < (1 << 28) else 3)
         floor = bw / per
-        print(f"copy bandwidth at {label}: {bw / 1e9:.1f} GB/s -> floor "
-              f"{floor / 1e6:.1f} M particle-steps/s; measured = {rate / floor:.0%} of it")
+        print(
+            f"copy bandwidth at {label}: {bw / 1e9:.1f} GB/s -> floor "
+            f"{floor / 1e6:.1f} M particle-steps/s; measured = {rate / floor:.0%} of it"
+        )
 
 
 if __name__ == "__main__":

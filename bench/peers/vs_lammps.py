@@ -86,16 +86,44 @@ def deck_settings(deck: Path) -> tuple[float, bool]:
     return float(dt.group(1)), normalised
 
 
-def run_lammps(venv: Path, deck: Path, ranks: int, nx: int, ny: int, steps: int, vel: float,
-               normalised: bool, workdir: Path) -> tuple[Row, dict]:
-    lmp = [str(venv / "bin" / "lmp"), "-in", str(deck), "-log", "none", "-echo", "none",
-           "-var", "NX", str(nx), "-var", "NY", str(ny), "-var", "NSTEPS", str(steps),
-           "-var", "VEL", repr(vel)]
+def run_lammps(
+    venv: Path,
+    deck: Path,
+    ranks: int,
+    nx: int,
+    ny: int,
+    steps: int,
+    vel: float,
+    normalised: bool,
+    workdir: Path,
+) -> tuple[Row, dict]:
+    lmp = [
+        str(venv / "bin" / "lmp"),
+        "-in",
+        str(deck),
+        "-log",
+        "none",
+        "-echo",
+        "none",
+        "-var",
+        "NX",
+        str(nx),
+        "-var",
+        "NY",
+        str(ny),
+        "-var",
+        "NSTEPS",
+        str(steps),
+        "-var",
+        "VEL",
+        repr(vel),
+    ]
     if ranks > 1:
         lmp = [str(mpi_launcher(venv)), "-np", str(ranks), *lmp]
     env = dict(os.environ, OMP_NUM_THREADS="1")
     env["LD_LIBRARY_PATH"] = os.pathsep.join(
-        p for p in (str(venv / "lib"), os.environ.get("LD_LIBRARY_PATH", "")) if p)
+        p for p in (str(venv / "lib"), os.environ.get("LD_LIBRARY_PATH", "")) if p
+    )
     out = subprocess.run(lmp, cwd=workdir, env=env, capture_output=True, text=True)
     if out.returncode != 0:
         sys.stderr.write(out.stdout[-3000:] + out.stderr[-3000:])
@@ -104,15 +132,19 @@ def run_lammps(venv: Path, deck: Path, ranks: int, nx: int, ny: int, steps: int,
     loop = re.search(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
     if loop is None:
         raise SystemExit("no 'Loop time' line in the LAMMPS output:\n" + text[-3000:])
-    wall, procs, nsteps, atoms = (float(loop.group(1)), int(loop.group(2)), int(loop.group(3)),
-                                  int(loop.group(4)))
+    wall, procs, nsteps, atoms = (
+        float(loop.group(1)),
+        int(loop.group(2)),
+        int(loop.group(3)),
+        int(loop.group(4)),
+    )
     # thermo block: a header line starting with "Step", then rows of numbers (warnings may
     # come between them) up to the Loop time line
-    lines = text[:loop.start()].splitlines()
+    lines = text[: loop.start()].splitlines()
     head = [i for i, line in enumerate(lines) if line.split()[:1] == ["Step"]]
     cols = lines[head[-1]].split() if head else []
     rows = []
-    for line in lines[head[-1] + 1:] if head else []:
+    for line in lines[head[-1] + 1 :] if head else []:
         try:
             values = [float(v) for v in line.split()]
         except ValueError:
@@ -129,9 +161,11 @@ def run_lammps(venv: Path, deck: Path, ranks: int, nx: int, ny: int, steps: int,
         ends_first = ends_last = float("nan")
     special = re.search(r"Ave special neighs/atom = (\S+)", text)
     version = re.search(r"^LAMMPS \((.*)\)", text, re.M)
-    info = {"bonds_per_atom_last": ends_last / 2,
-            "special_per_atom": float(special.group(1)) if special else float("nan"),
-            "version": version.group(1) if version else "?"}
+    info = {
+        "bonds_per_atom_last": ends_last / 2,
+        "special_per_atom": float(special.group(1)) if special else float("nan"),
+        "version": version.group(1) if version else "?",
+    }
     return Row("lammps", procs, atoms, nsteps, ends_first / 2, wall), info
 
 
@@ -141,6 +175,7 @@ def lammps_lattice(nx: int, ny: int, n_atoms: int | None) -> np.ndarray:
     disc diameter: 2·NY+1 rows √3/2 apart, alternately NX+1 sites at x = 0…NX and NX at
     x = ½…NX−½. Whether LAMMPS keeps the sites on the upper x and y faces (x = NX, the top row)
     depends on rounding, so they are dropped to match ``n_atoms`` (the count LAMMPS reported)."""
+
     def sites(top_row: bool, right_col: bool) -> np.ndarray:
         rows = []
         for j in range(2 * ny + (1 if top_row else 0)):
@@ -148,20 +183,21 @@ def lammps_lattice(nx: int, ny: int, n_atoms: int | None) -> np.ndarray:
             rows.append(np.column_stack([x, np.full(x.size, j * np.sqrt(3) / 2)]))
         return np.vstack(rows)
 
-    candidates = [sites(t, r) for t, r in ((True, True), (False, True), (True, False),
-                                           (False, False))]
+    candidates = [
+        sites(t, r) for t, r in ((True, True), (False, True), (True, False), (False, False))
+    ]
     if n_atoms is None:
         return candidates[0]
     for pos in candidates:
         if len(pos) == n_atoms:
             return pos
-    print(f"# warning: no lattice variant has LAMMPS's {n_atoms} atoms; using "
-          f"{len(candidates[0])}")
+    print(f"# warning: no lattice variant has LAMMPS's {n_atoms} atoms; using {len(candidates[0])}")
     return candidates[0]
 
 
-def gbmpp_scene(sites: np.ndarray, threads: int, jitter: float, strain_per_step: float,
-                seed: int = 134598738) -> gbmpp.Simulation:
+def gbmpp_scene(
+    sites: np.ndarray, threads: int, jitter: float, strain_per_step: float, seed: int = 134598738
+) -> gbmpp.Simulation:
     """bench_step's bonded material on the LAMMPS lattice (diameter a = 1 mm): perturbed by
     ±jitter lattice units (x ±jitter·a, y ±jitter·√3·a, as ``displace_atoms random``), every
     pair closer than 1.15·a bonded, platens = rows within 1.2·a of the bottom and top, the top
@@ -179,8 +215,15 @@ def gbmpp_scene(sites: np.ndarray, threads: int, jitter: float, strain_per_step:
     return sim
 
 
-def run_gbmpp(sites: np.ndarray, threads: int, steps: int, warmup: int, jitter: float,
-              strain_per_step: float, energy: bool) -> Row:
+def run_gbmpp(
+    sites: np.ndarray,
+    threads: int,
+    steps: int,
+    warmup: int,
+    jitter: float,
+    strain_per_step: float,
+    energy: bool,
+) -> Row:
     t0 = time.perf_counter()
     sim = gbmpp_scene(sites, threads, jitter, strain_per_step)
     sim.track_energy = energy
@@ -200,20 +243,39 @@ def main() -> None:
     ap.add_argument("--ny", type=int, default=100, help="deck NY")
     ap.add_argument("--steps", type=int, default=5000, help="timed steps, both codes")
     ap.add_argument("--vel", type=float, default=0.002, help="deck VEL (platen speed, LJ units)")
-    ap.add_argument("--threads", type=int, nargs="+", default=[1, 2],
-                    help="gbmpp thread counts (1 is always run)")
-    ap.add_argument("--ranks", type=int, nargs="+", default=[1],
-                    help="LAMMPS MPI rank counts, e.g. --ranks 1 2 (1 is always run)")
-    ap.add_argument("--warmup", type=int, default=100,
-                    help="untimed gbmpp steps first (LAMMPS's Loop time leaves out its setup)")
+    ap.add_argument(
+        "--threads",
+        type=int,
+        nargs="+",
+        default=[1, 2],
+        help="gbmpp thread counts (1 is always run)",
+    )
+    ap.add_argument(
+        "--ranks",
+        type=int,
+        nargs="+",
+        default=[1],
+        help="LAMMPS MPI rank counts, e.g. --ranks 1 2 (1 is always run)",
+    )
+    ap.add_argument(
+        "--warmup",
+        type=int,
+        default=100,
+        help="untimed gbmpp steps first (LAMMPS's Loop time leaves out its setup)",
+    )
     ap.add_argument("--repeat", type=int, default=1, help="runs of each point; best one kept")
-    ap.add_argument("--jitter", type=float, default=0.0,
-                    help="gbmpp lattice perturbation in lattice units (the deck's is 0.03)")
+    ap.add_argument(
+        "--jitter",
+        type=float,
+        default=0.0,
+        help="gbmpp lattice perturbation in lattice units (the deck's is 0.03)",
+    )
     ap.add_argument("--energy", action="store_true", help="gbmpp energy tracking on")
     ap.add_argument("--venv", type=Path, help="existing venv with lammps[mpi] (else a temp one)")
     ap.add_argument("--deck", type=Path, default=DEFAULT_DECK)
-    ap.add_argument("--quick", action="store_true",
-                    help="smoke run: NX = NY = 31 (1,953 atoms), 500 steps")
+    ap.add_argument(
+        "--quick", action="store_true", help="smoke run: NX = NY = 31 (1,953 atoms), 500 steps"
+    )
     args = ap.parse_args()
     if args.quick:
         args.nx, args.ny, args.steps = 31, 31, 500
@@ -224,10 +286,16 @@ def main() -> None:
         raise SystemExit(f"no deck at {deck} (give --deck)")
     dt_lmp, normalised = deck_settings(deck)
 
-    print(bench_step.header(f"gbmpp {gbmpp.__version__} openmp {gbmpp.has_openmp}, energy "
-                            f"tracking {'on' if args.energy else 'off'}"))
-    print(f"# deck {deck}: NX={args.nx} NY={args.ny} NSTEPS={args.steps} VEL={args.vel}; "
-          f"gbmpp warm-up {args.warmup} steps, jitter {args.jitter}, best of {args.repeat}")
+    print(
+        bench_step.header(
+            f"gbmpp {gbmpp.__version__} openmp {gbmpp.has_openmp}, energy "
+            f"tracking {'on' if args.energy else 'off'}"
+        )
+    )
+    print(
+        f"# deck {deck}: NX={args.nx} NY={args.ny} NSTEPS={args.steps} VEL={args.vel}; "
+        f"gbmpp warm-up {args.warmup} steps, jitter {args.jitter}, best of {args.repeat}"
+    )
 
     tmp = Path(tempfile.mkdtemp(prefix="vs_lammps_"))
     try:
@@ -241,13 +309,16 @@ def main() -> None:
         for p in ranks:
             best = None
             for _ in range(args.repeat):
-                row, info = run_lammps(venv, deck, p, args.nx, args.ny, args.steps, args.vel,
-                                       normalised, tmp)
+                row, info = run_lammps(
+                    venv, deck, p, args.nx, args.ny, args.steps, args.vel, normalised, tmp
+                )
                 best = row if best is None or row.wall_s < best.wall_s else best
             table.append(best)
-        print(f"# LAMMPS {info['version']}; bonds/particle at the start "
-              f"{table[-1].bonds_per_particle:.4f}, at the end {info['bonds_per_atom_last']:.4f}, "
-              f"'Ave special neighs/atom'/2 {info['special_per_atom'] / 2:.4f}")
+        print(
+            f"# LAMMPS {info['version']}; bonds/particle at the start "
+            f"{table[-1].bonds_per_particle:.4f}, at the end {info['bonds_per_atom_last']:.4f}, "
+            f"'Ave special neighs/atom'/2 {info['special_per_atom'] / 2:.4f}"
+        )
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
@@ -256,17 +327,22 @@ def main() -> None:
     for t in threads:
         best = None
         for _ in range(args.repeat):
-            row = run_gbmpp(sites, t, args.steps, args.warmup, args.jitter, strain_per_step,
-                            args.energy)
+            row = run_gbmpp(
+                sites, t, args.steps, args.warmup, args.jitter, strain_per_step, args.energy
+            )
             best = row if best is None or row.wall_s < best.wall_s else best
         table.append(best)
 
-    print(f"{'code':<8}{'threads/ranks':>14}{'N':>9}{'steps':>8}{'bonds/particle':>16}"
-          f"{'wall s':>10}{'particle-steps/s':>18}{'setup s':>9}")
+    print(
+        f"{'code':<8}{'threads/ranks':>14}{'N':>9}{'steps':>8}{'bonds/particle':>16}"
+        f"{'wall s':>10}{'particle-steps/s':>18}{'setup s':>9}"
+    )
     for r in table:
         setup = f"{r.setup_s:9.3f}" if r.setup_s is not None else f"{'-':>9}"
-        print(f"{r.code:<8}{r.workers:>14}{r.n:>9}{r.steps:>8}{r.bonds_per_particle:>16.3f}"
-              f"{r.wall_s:>10.3f}{r.rate / 1e6:>16.2f} M{setup}")
+        print(
+            f"{r.code:<8}{r.workers:>14}{r.n:>9}{r.steps:>8}{r.bonds_per_particle:>16.3f}"
+            f"{r.wall_s:>10.3f}{r.rate / 1e6:>16.2f} M{setup}"
+        )
 
     lmp = {r.workers: r for r in table if r.code == "lammps"}
     gbm = {r.workers: r for r in table if r.code == "gbmpp"}

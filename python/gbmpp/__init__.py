@@ -2,20 +2,19 @@
 
 Units are SI (m, kg, s, N, Pa); discs have an out-of-plane thickness (default 1 m, as PFC2D).
 Forces in contact tables are compression-positive.
+
+The package is layered, each layer importing only those below it (pyproject.toml's
+import-linter contract): ``util`` → ``engine`` (the C++ core's only user) → ``rocks`` →
+``genesis`` → ``analysis`` → ``viz`` → ``io`` → ``protocols`` → ``studies`` → ``cli``.
 """
 
-__version__ = "0.1.0"
-
-from gbmpp import rocks  # noqa: E402 (the version comes first: modules below read it)
-from gbmpp._core import SimulationError, has_openmp  # noqa: E402
-from gbmpp.bonds import ParallelBond  # noqa: E402
-from gbmpp.checkpoint import load_specimen, save_specimen  # noqa: E402
-from gbmpp.joints import SmoothJoint  # noqa: E402
-from gbmpp.protocols import Control, Interrupted, biaxial, brazilian, ucs  # noqa: E402
-from gbmpp.results import TestResult  # noqa: E402
-from gbmpp.rocks import GrainSize, LinearContact, Mineral, Rock  # noqa: E402
-from gbmpp.simulation import Simulation  # noqa: E402
-from gbmpp.specimen import Specimen, make_specimen  # noqa: E402
+from gbmpp import rocks
+from gbmpp._version import __version__
+from gbmpp.engine import ParallelBond, Simulation, SimulationError, SmoothJoint, has_openmp
+from gbmpp.genesis import Specimen, make_specimen
+from gbmpp.io import TestResult, load_specimen, save_specimen
+from gbmpp.protocols import Control, Interrupted, biaxial, brazilian, ucs
+from gbmpp.rocks import GrainSize, LinearContact, Mineral, Rock
 
 __all__ = [
     "Control",

@@ -17,8 +17,9 @@ def make_two_discs(gap: float = 1e-5, v0: float = 0.1, radius: float = 1e-3) -> 
     return sim
 
 
-def make_box_packing(nx: int = 20, ny: int = 20, seed: int = 1, fric: float = 0.5,
-                     threads: int | None = None) -> gbmpp.Simulation:
+def make_box_packing(
+    nx: int = 20, ny: int = 20, seed: int = 1, fric: float = 0.5, threads: int | None = None
+) -> gbmpp.Simulation:
     """Jittered grid of touching polydisperse discs in a box whose top wall moves down."""
     rng = np.random.default_rng(seed)
     pitch = 2.0e-3
@@ -54,21 +55,33 @@ def small_rock():
     import dataclasses
 
     from gbmpp import rocks
-    from gbmpp.bonds import ParallelBond
-    from gbmpp.joints import SmoothJoint
+    from gbmpp.engine import ParallelBond, SmoothJoint
     from gbmpp.rocks import GrainSize
 
     rock = rocks.ldb_granite()
     bond = ParallelBond(pb_emod=62e9, pb_kratio=2.5, pb_ten=157e6, pb_coh=157e6, pb_fa=0.0)
     sj_kn = 62e9 / (2 * 0.27e-3 * (1 + 1.66) / 2)
-    joint = SmoothJoint(sj_kn=sj_kn, sj_ks=sj_kn / 2.5, sj_fric=0.5, sj_da=0.0, sj_ten=78.5e6,
-                        sj_coh=78.5e6, sj_fa=0.0)
+    joint = SmoothJoint(
+        sj_kn=sj_kn,
+        sj_ks=sj_kn / 2.5,
+        sj_fric=0.5,
+        sj_da=0.0,
+        sj_ten=78.5e6,
+        sj_coh=78.5e6,
+        sj_fa=0.0,
+    )
     sizes = [(2.0e-3, 4.0e-3), (3.0e-3, 5.0e-3), (2.5e-3, 4.5e-3), (1.6e-3, 2.4e-3)]
-    minerals = tuple(dataclasses.replace(m, grain_size=GrainSize(*s), bond=bond)
-                     for m, s in zip(rock.minerals, sizes, strict=True))
+    minerals = tuple(
+        dataclasses.replace(m, grain_size=GrainSize(*s), bond=bond)
+        for m, s in zip(rock.minerals, sizes, strict=True)
+    )
     return dataclasses.replace(rock, minerals=minerals, radius_min=0.4e-3, joint=joint)
 
 
 def pytest_addoption(parser):
-    parser.addoption("--update-golden", action="store_true", default=False,
-                     help="rewrite the golden files of tests/data/golden (then review the diff)")
+    parser.addoption(
+        "--update-golden",
+        action="store_true",
+        default=False,
+        help="rewrite the golden files of tests/data/golden (then review the diff)",
+    )

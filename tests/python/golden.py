@@ -23,8 +23,9 @@ RTOL = 1e-12
 PARTICLE_FIELDS = ("positions", "velocities", "spins", "rotations", "forces", "moments")
 
 
-def _by_pair(table: dict[str, np.ndarray], a: np.ndarray, b: np.ndarray, prefix: str
-             ) -> dict[str, np.ndarray]:
+def _by_pair(
+    table: dict[str, np.ndarray], a: np.ndarray, b: np.ndarray, prefix: str
+) -> dict[str, np.ndarray]:
     lo, hi = np.minimum(a, b), np.maximum(a, b)
     order = np.lexsort((hi, lo))
     out = {f"{prefix}/tag_lo": lo[order], f"{prefix}/tag_hi": hi[order]}
@@ -48,16 +49,20 @@ def record(sim, prefix: str = "") -> dict[str, np.ndarray]:
         out[f"{prefix}{name}"] = np.array(getattr(sim, name))[order]
     contacts = sim.contacts()
     live = np.asarray(contacts["fn"]) != 0.0  # candidates out of range carry nothing
-    out |= _by_pair({k: np.asarray(v)[live] for k, v in contacts.items()},
-                    tags[np.asarray(contacts["i"])[live]], tags[np.asarray(contacts["j"])[live]],
-                    f"{prefix}contacts")
+    out |= _by_pair(
+        {k: np.asarray(v)[live] for k, v in contacts.items()},
+        tags[np.asarray(contacts["i"])[live]],
+        tags[np.asarray(contacts["j"])[live]],
+        f"{prefix}contacts",
+    )
     bonds = sim.bonds()
     out |= _by_pair(bonds, bonds["tag_a"], bonds["tag_b"], f"{prefix}bonds")
     joints = sim.joints()
     out |= _by_pair(joints, joints["tag_a"], joints["tag_b"], f"{prefix}joints")
     out[f"{prefix}wall_forces"] = np.array(sim.wall_forces()).reshape(-1, 2)
-    out[f"{prefix}wall_points"] = np.array([sim.wall(w)["point"] for w in
-                                            range(len(out[f"{prefix}wall_forces"]))]).reshape(-1, 2)
+    out[f"{prefix}wall_points"] = np.array(
+        [sim.wall(w)["point"] for w in range(len(out[f"{prefix}wall_forces"]))]
+    ).reshape(-1, 2)
     energy = sim.energy()
     out[f"{prefix}energy"] = np.array([energy[k] for k in sorted(energy)])
     cracks = sim.cracks()  # in the order they happened (deterministic), keyed by tags
@@ -87,5 +92,6 @@ def compare(name: str, actual: dict[str, np.ndarray], update: bool) -> None:
             # relative to each value, with a floor relative to the array's scale (a value that
             # crosses zero, e.g. a shear force, has no relative error of its own)
             scale = float(np.max(np.abs(want))) if want.size else 0.0
-            np.testing.assert_allclose(got, want, rtol=RTOL, atol=RTOL * scale,
-                                       err_msg=f"{name}: {key}")
+            np.testing.assert_allclose(
+                got, want, rtol=RTOL, atol=RTOL * scale, err_msg=f"{name}: {key}"
+            )

@@ -54,9 +54,15 @@ def exports() -> dict[str, Any]:
         if inspect.isclass(obj):
             out[name] = {"class": _members(obj)}
         elif inspect.ismodule(obj):
-            out[name] = {"module": sorted(
-                k for k, v in vars(obj).items() if not k.startswith("_") and callable(v)
-                and getattr(v, "__module__", "").startswith(obj.__name__))}
+            out[name] = {
+                "module": sorted(
+                    k
+                    for k, v in vars(obj).items()
+                    if not k.startswith("_")
+                    and callable(v)
+                    and getattr(v, "__module__", "").startswith(obj.__name__)
+                )
+            }
         elif callable(obj):
             out[name] = {"function": _signature(obj)}
         else:
@@ -70,9 +76,12 @@ def _flags(parser: argparse.ArgumentParser) -> dict[str, Any]:
         if isinstance(action, argparse._SubParsersAction | argparse._HelpAction):
             continue
         name = "/".join(action.option_strings) or action.dest
-        out[name] = {"default": repr(action.default), "required": bool(action.required),
-                     "choices": sorted(action.choices) if action.choices else None,
-                     "nargs": repr(action.nargs)}
+        out[name] = {
+            "default": repr(action.default),
+            "required": bool(action.required),
+            "choices": sorted(action.choices) if action.choices else None,
+            "nargs": repr(action.nargs),
+        }
     return out
 
 
@@ -119,9 +128,12 @@ def outputs(tmp: Path) -> dict[str, Any]:
     runs = {
         "ucs": lambda: gbmpp.ucs(rect, strain_rate=20.0, ramp_steps=200),
         "brazilian": lambda: gbmpp.brazilian(disc, strain_rate=5.0, ramp_steps=200),
-        "biaxial": lambda: gbmpp.biaxial(gbmpp.load_specimen(
-            GOLDEN_DIR / "gbm_specimen_0.1.0.h5", threads=1), 5e6, strain_rate=20.0,
-            ramp_steps=200),
+        "biaxial": lambda: gbmpp.biaxial(
+            gbmpp.load_specimen(GOLDEN_DIR / "gbm_specimen_0.1.0.h5", threads=1),
+            5e6,
+            strain_rate=20.0,
+            ramp_steps=200,
+        ),
     }
     out = {}
     for test, run in runs.items():
@@ -129,10 +141,12 @@ def outputs(tmp: Path) -> dict[str, Any]:
             warnings.simplefilter("ignore")
             res = run()
         folder = res.save(tmp / test)
-        out[test] = {"summary": _key_paths(res.summary), "history": sorted(res.history),
-                     "cracks": sorted(res.cracks),
-                     "files": sorted(str(p.relative_to(folder)) for p in folder.rglob("*")
-                                     if p.is_file())}
+        out[test] = {
+            "summary": _key_paths(res.summary),
+            "history": sorted(res.history),
+            "cracks": sorted(res.cracks),
+            "files": sorted(str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file()),
+        }
     out["specimen"] = _key_paths(rect.summary())
     return out
 
@@ -163,8 +177,9 @@ def _check(section: str, actual: Any, recorded: dict[str, Any], request) -> None
             elif "class" in entry:
                 have = actual[name]["class"]
                 for member, sig in entry["class"].items():
-                    assert have.get(member) == sig, f"gbmpp.{name}.{member}: {sig} became " \
-                                                    f"{have.get(member)}"
+                    assert have.get(member) == sig, (
+                        f"gbmpp.{name}.{member}: {sig} became {have.get(member)}"
+                    )
             else:
                 assert actual[name] == entry, f"gbmpp.{name} changed"
     else:

@@ -10,27 +10,31 @@ import math
 import pytest
 
 from gbmpp import rocks
-from gbmpp.calibration import (
-    KNOBS,
-    Target,
-    apply_knobs,
-    calibrate,
-    load_rounds,
-    measure,
-    spec_from_dict,
-)
 from gbmpp.rocks import load_rock
-from gbmpp.sweep import Task
+from gbmpp.studies.calibration import calibrate, load_rounds, measure
+from gbmpp.studies.sweep import Task
+from gbmpp.studies.targets import KNOBS, Target, apply_knobs, spec_from_dict
 
-LDB = {"ucs": {"value": 200e6, "tolerance": 22e6}, "E": {"value": 69e9, "tolerance": 6e9},
-       "nu": {"value": 0.26, "tolerance": 0.06}, "bts": {"value": 9.3e6, "tolerance": 1.3e6},
-       "ucs_bts": {"min": 15}, "ci_ratio": {"min": 0.39, "max": 0.47}}
+LDB = {
+    "ucs": {"value": 200e6, "tolerance": 22e6},
+    "E": {"value": 69e9, "tolerance": 6e9},
+    "nu": {"value": 0.26, "tolerance": 0.06},
+    "bts": {"value": 9.3e6, "tolerance": 1.3e6},
+    "ucs_bts": {"min": 15},
+    "ci_ratio": {"min": 0.39, "max": 0.47},
+}
 
 
 def test_knobs_scale_exactly_the_parameters_they_name():
     rock = rocks.ldb_granite()
-    f = {"stiffness": 1.3, "kratio": 0.8, "tension": 0.5, "cohesion": 2.0, "grain": 3.0,
-         "boundary": 0.25}
+    f = {
+        "stiffness": 1.3,
+        "kratio": 0.8,
+        "tension": 0.5,
+        "cohesion": 2.0,
+        "grain": 3.0,
+        "boundary": 0.25,
+    }
     out = apply_knobs(rock, f)
     for m0, m in zip(rock.minerals, out.minerals, strict=True):
         assert m.bond.pb_emod == pytest.approx(1.3 * m0.bond.pb_emod, rel=1e-15)
@@ -47,8 +51,9 @@ def test_knobs_scale_exactly_the_parameters_they_name():
     every = apply_knobs(rock, {"strength": 0.6})
     assert every.joint.sj_ten == pytest.approx(0.6 * j0.sj_ten, rel=1e-15)
     assert every.joint.sj_coh == pytest.approx(0.6 * j0.sj_coh, rel=1e-15)
-    assert every.minerals[0].bond.pb_ten == pytest.approx(0.6 * rock.minerals[0].bond.pb_ten,
-                                                          rel=1e-15)
+    assert every.minerals[0].bond.pb_ten == pytest.approx(
+        0.6 * rock.minerals[0].bond.pb_ten, rel=1e-15
+    )
     assert every.minerals[0].bond.pb_emod == rock.minerals[0].bond.pb_emod
     joint_only = apply_knobs(rock, {"joint_ten": 0.4, "boundary": 0.5})
     assert joint_only.joint.sj_ten == pytest.approx(0.4 * 0.5 * j0.sj_ten, rel=1e-15)
@@ -65,8 +70,13 @@ def _factors(task: Task) -> dict[str, float]:
     j0, j = base.joint, task.rock["joint"]
     grain = b["pb_coh"] / b0.pb_coh
     tension = b["pb_ten"] / b0.pb_ten / grain
-    return {"stiffness": b["pb_emod"] / b0.pb_emod, "kratio": b["pb_kratio"] / b0.pb_kratio,
-            "tension": tension, "grain": grain, "boundary": j["sj_ten"] / j0.sj_ten / tension}
+    return {
+        "stiffness": b["pb_emod"] / b0.pb_emod,
+        "kratio": b["pb_kratio"] / b0.pb_kratio,
+        "tension": tension,
+        "grain": grain,
+        "boundary": j["sj_ten"] / j0.sj_ten / tension,
+    }
 
 
 def power_law_model(task: Task, cache: str | None, threads: int) -> dict:
@@ -78,20 +88,31 @@ def power_law_model(task: Task, cache: str | None, threads: int) -> dict:
     row = {"name": task.name, "test": task.test, "seed": task.seed, "status": "ok", "error": ""}
     if task.test == "ucs":
         ucs = 99e6 * f["grain"] ** 0.6 * f["tension"] ** 0.3 * f["boundary"] ** 0.2 * noise
-        return row | {"peak_stress_pa": ucs,
-                      "youngs_modulus_pa": 54e9 * f["stiffness"] ** 0.9 * noise,
-                      "poisson_ratio": 0.2 * f["kratio"] ** 0.5 / f["stiffness"] ** 0.05,
-                      "ci_lsr_pa": 0.30 * ucs * f["boundary"] ** 0.3 / f["grain"] ** 0.1,
-                      "ci_cvs_pa": math.nan, "ci_crack_fraction_pa": math.nan,
-                      "cd_pa": ucs, "cd_axisymmetric_pa": ucs}
-    return row | {"tensile_strength_pa": 16e6 * f["tension"] ** 0.9 * f["boundary"] ** 0.3
-                  * noise}
+        return row | {
+            "peak_stress_pa": ucs,
+            "youngs_modulus_pa": 54e9 * f["stiffness"] ** 0.9 * noise,
+            "poisson_ratio": 0.2 * f["kratio"] ** 0.5 / f["stiffness"] ** 0.05,
+            "ci_lsr_pa": 0.30 * ucs * f["boundary"] ** 0.3 / f["grain"] ** 0.1,
+            "ci_cvs_pa": math.nan,
+            "ci_crack_fraction_pa": math.nan,
+            "cd_pa": ucs,
+            "cd_axisymmetric_pa": ucs,
+        }
+    return row | {"tensile_strength_pa": 16e6 * f["tension"] ** 0.9 * f["boundary"] ** 0.3 * noise}
 
 
 def test_newton_rounds_meet_coupled_targets(tmp_path):
-    spec = spec_from_dict({"rock": "ldb-granite", "seeds": [1, 2, 3], "max_rounds": 12,
-                           "ci_method": "ci_lsr", "targets": LDB,
-                           "report": {"cd_ratio": {"min": 0.7, "max": 0.8}}}, "t.toml")
+    spec = spec_from_dict(
+        {
+            "rock": "ldb-granite",
+            "seeds": [1, 2, 3],
+            "max_rounds": 12,
+            "ci_method": "ci_lsr",
+            "targets": LDB,
+            "report": {"cd_ratio": {"min": 0.7, "max": 0.8}},
+        },
+        "t.toml",
+    )
     res = calibrate(spec, tmp_path, workers=2, runner=power_law_model, quiet=True)
     assert res["converged"], res["best"]["measured"]
     assert len(res["rounds"]) <= 8
@@ -111,14 +132,32 @@ def test_newton_rounds_meet_coupled_targets(tmp_path):
 
 
 def test_measure_names_failed_tasks_and_averages_the_rest():
-    rows = [{"name": "u1", "test": "ucs", "status": "ok", "peak_stress_pa": 100e6,
-             "youngs_modulus_pa": 50e9, "poisson_ratio": 0.2, "ci_lsr_pa": 40e6, "cd_pa": 95e6,
-             "cd_axisymmetric_pa": 80e6},
-            {"name": "u2", "test": "ucs", "status": "ok", "peak_stress_pa": 120e6,
-             "youngs_modulus_pa": 60e9, "poisson_ratio": 0.3, "ci_lsr_pa": 60e6, "cd_pa": 118e6,
-             "cd_axisymmetric_pa": 120e6},
-            {"name": "u3", "test": "ucs", "status": "failed", "error": "boom"},
-            {"name": "b1", "test": "brazilian", "status": "ok", "tensile_strength_pa": 10e6}]
+    rows = [
+        {
+            "name": "u1",
+            "test": "ucs",
+            "status": "ok",
+            "peak_stress_pa": 100e6,
+            "youngs_modulus_pa": 50e9,
+            "poisson_ratio": 0.2,
+            "ci_lsr_pa": 40e6,
+            "cd_pa": 95e6,
+            "cd_axisymmetric_pa": 80e6,
+        },
+        {
+            "name": "u2",
+            "test": "ucs",
+            "status": "ok",
+            "peak_stress_pa": 120e6,
+            "youngs_modulus_pa": 60e9,
+            "poisson_ratio": 0.3,
+            "ci_lsr_pa": 60e6,
+            "cd_pa": 118e6,
+            "cd_axisymmetric_pa": 120e6,
+        },
+        {"name": "u3", "test": "ucs", "status": "failed", "error": "boom"},
+        {"name": "b1", "test": "brazilian", "status": "ok", "tensile_strength_pa": 10e6},
+    ]
     m = measure(rows, "ci_lsr")
     assert m["failed"] == ["u3"]
     assert m["ucs"] == pytest.approx(110e6) and m["ucs_sd"] == pytest.approx(math.sqrt(200e12))
@@ -133,32 +172,41 @@ def test_target_bounds_and_aim():
     assert not Target("ucs_bts", low=15).met(math.nan)
 
 
-@pytest.mark.parametrize(("change", "match"), [
-    ({"targets": {}}, r"a \[targets\] table is needed"),
-    ({"targets": {"strength": {"value": 1, "tolerance": 1}}}, r"target 'strength' is not known"),
-    ({"targets": {"ucs": {"value": 200e6}}}, r"give value with tolerance"),
-    ({"targets": {"ucs": {"value": 200e6, "tolerance": -1}}}, r"tolerance = -1.0 is not allowed"),
-    ({"targets": {"ucs_bts": {"min": 20, "max": 10}}}, r"min = 20.0 must be below max = 10.0"),
-    ({"targets": {"ucs": {"value": "big", "tolerance": 1}}}, r"targets.ucs.value = 'big'"),
-    ({"seeds": [1, 1]}, r"seeds = \[1, 1\] repeats a value"),
-    ({"max_rounds": 0}, r"max_rounds = 0 is not allowed"),
-    ({"knobs": ["friction"]}, r"knobs = \['friction'\] is not allowed"),
-    ({"knobs": ["grain", "cohesion"]}, r"steer \['ucs'\] twice"),
-    ({"start": {"tension": 0}}, r"start.tension = 0 is not allowed"),
-    ({"ci_method": "ae"}, r"ci_method = 'ae' is not allowed"),
-    ({"rock": "basalt"}, r"unknown rock 'basalt'"),
-    ({"specimen": {"width": 0}}, r"specimen.width = 0 is not allowed"),
-    ({"speed": 1}, r"unknown key\(s\) \['speed'\]"),
-    ({"report": {"ucs": {"min": 1}}}, r"\['ucs'\] are in both \[targets\] and \[report\]"),
-    ({"report": {"bts": 3}}, r"targets.bts must be a table"),
-])
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        ({"targets": {}}, r"a \[targets\] table is needed"),
+        (
+            {"targets": {"strength": {"value": 1, "tolerance": 1}}},
+            r"target 'strength' is not known",
+        ),
+        ({"targets": {"ucs": {"value": 200e6}}}, r"give value with tolerance"),
+        (
+            {"targets": {"ucs": {"value": 200e6, "tolerance": -1}}},
+            r"tolerance = -1.0 is not allowed",
+        ),
+        ({"targets": {"ucs_bts": {"min": 20, "max": 10}}}, r"min = 20.0 must be below max = 10.0"),
+        ({"targets": {"ucs": {"value": "big", "tolerance": 1}}}, r"targets.ucs.value = 'big'"),
+        ({"seeds": [1, 1]}, r"seeds = \[1, 1\] repeats a value"),
+        ({"max_rounds": 0}, r"max_rounds = 0 is not allowed"),
+        ({"knobs": ["friction"]}, r"knobs = \['friction'\] is not allowed"),
+        ({"knobs": ["grain", "cohesion"]}, r"steer \['ucs'\] twice"),
+        ({"start": {"tension": 0}}, r"start.tension = 0 is not allowed"),
+        ({"ci_method": "ae"}, r"ci_method = 'ae' is not allowed"),
+        ({"rock": "basalt"}, r"unknown rock 'basalt'"),
+        ({"specimen": {"width": 0}}, r"specimen.width = 0 is not allowed"),
+        ({"speed": 1}, r"unknown key\(s\) \['speed'\]"),
+        ({"report": {"ucs": {"min": 1}}}, r"\['ucs'\] are in both \[targets\] and \[report\]"),
+        ({"report": {"bts": 3}}, r"targets.bts must be a table"),
+    ],
+)
 def test_bad_targets_files(change, match):
     with pytest.raises(ValueError, match=match):
         spec_from_dict({"targets": LDB} | change, "t.toml")
 
 
 def test_every_knob_steers_a_known_quantity():
-    from gbmpp.calibration import QUANTITIES
+    from gbmpp.studies.targets import QUANTITIES
 
     assert all(target in QUANTITIES for target, _, _ in KNOBS.values())
 
@@ -170,8 +218,9 @@ def test_a_calibration_continues_from_its_rounds(tmp_path):
     assert not first["converged"] and len(first["rounds"]) == 2
     spec = spec_from_dict(data | {"max_rounds": 10}, "t.toml")
     previous = load_rounds(spec, tmp_path / "a" / "rounds.json")
-    res = calibrate(spec, tmp_path / "b", workers=2, runner=power_law_model, quiet=True,
-                    previous=previous)
+    res = calibrate(
+        spec, tmp_path / "b", workers=2, runner=power_law_model, quiet=True, previous=previous
+    )
     assert res["converged"] and res["rounds"][2]["round"] == 3
     assert res["rounds"][:2] == previous
     other = spec_from_dict(data | {"rock": str(_stiffer_rock(tmp_path))}, "t.toml")
@@ -197,10 +246,17 @@ def half_failing_model(task: Task, cache: str | None, threads: int) -> dict:
 
 def test_a_round_with_failed_tasks_never_counts_as_converged(tmp_path):
     targets = {"E": LDB["E"], "ucs": LDB["ucs"], "bts": LDB["bts"]}
-    spec = spec_from_dict({"rock": "ldb-granite", "seeds": [1, 2], "max_rounds": 4,
-                           "knobs": ["stiffness", "tension", "grain"], "targets": targets}, "t")
+    spec = spec_from_dict(
+        {
+            "rock": "ldb-granite",
+            "seeds": [1, 2],
+            "max_rounds": 4,
+            "knobs": ["stiffness", "tension", "grain"],
+            "targets": targets,
+        },
+        "t",
+    )
     res = calibrate(spec, tmp_path, workers=2, runner=half_failing_model, quiet=True)
     assert len(res["rounds"]) == 4 and not res["converged"]
-    assert all(r["measured"]["failed"] == [f"round{r['round']}/brazilian/2"]
-               for r in res["rounds"])
+    assert all(r["measured"]["failed"] == [f"round{r['round']}/brazilian/2"] for r in res["rounds"])
     assert "no complete grain" in (tmp_path / "rounds.csv").read_text()

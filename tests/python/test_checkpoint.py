@@ -11,9 +11,17 @@ import pytest
 from conftest import small_rock
 
 from gbmpp import _core
-from gbmpp.checkpoint import load_specimen, read_checkpoint, save_specimen, write_checkpoint
-from gbmpp.protocols import Control, Interrupted, biaxial, resume, ucs
-from gbmpp.specimen import make_specimen
+from gbmpp.genesis.specimen import make_specimen
+from gbmpp.io.specimen_file import load_specimen, save_specimen
+from gbmpp.protocols import (
+    Control,
+    Interrupted,
+    biaxial,
+    read_checkpoint,
+    resume,
+    ucs,
+    write_checkpoint,
+)
 
 FAST = {"strain_rate": 4.0, "max_strain": 0.003, "chunk": 100, "ramp_steps": 500}
 
@@ -32,13 +40,18 @@ def _quiet(fn, *args, **kw):
 
 def _engine_arrays(sim) -> dict[str, np.ndarray]:
     b, j, c = sim.bonds(), sim.joints(), sim.cracks()
-    return {"pos": np.array(sim.positions), "vel": np.array(sim.velocities),
-            "spin": np.array(sim.spins), "rot": np.array(sim.rotations),
-            "force": np.array(sim.forces), "moment": np.array(sim.moments),
-            **{f"bond_{k}": np.array(v) for k, v in b.items()},
-            **{f"joint_{k}": np.array(v) for k, v in j.items()},
-            **{f"crack_{k}": np.array(v) for k, v in c.items()},
-            "walls": np.array(sim.wall_forces())}
+    return {
+        "pos": np.array(sim.positions),
+        "vel": np.array(sim.velocities),
+        "spin": np.array(sim.spins),
+        "rot": np.array(sim.rotations),
+        "force": np.array(sim.forces),
+        "moment": np.array(sim.moments),
+        **{f"bond_{k}": np.array(v) for k, v in b.items()},
+        **{f"joint_{k}": np.array(v) for k, v in j.items()},
+        **{f"crack_{k}": np.array(v) for k, v in c.items()},
+        "walls": np.array(sim.wall_forces()),
+    }
 
 
 def _assert_same(a: dict[str, np.ndarray], b: dict[str, np.ndarray]) -> None:
@@ -63,7 +76,7 @@ def test_specimen_round_trip(specimen_file):
     mid = back.sim.step
     write_checkpoint_state = path.with_name("mid.h5")
     _core.checkpoint_write(str(write_checkpoint_state), back.sim._core, {}, {"format": "x"})
-    from gbmpp.simulation import Simulation
+    from gbmpp.engine import Simulation
 
     again = Simulation()
     _core.checkpoint_read(str(write_checkpoint_state), again._core)
@@ -92,8 +105,9 @@ def test_interrupted_ucs_resumes_to_the_same_result(specimen_file, tmp_path, thr
     assert len(whole.history["step"]) > 16, "the resumed part must be longer than the first"
     _assert_same(_engine_arrays(rest.specimen.sim), _engine_arrays(whole.specimen.sim))
     drop = {"wall_time_s"}
-    assert ({k: v for k, v in rest.summary.items() if k not in drop}
-            == {k: v for k, v in whole.summary.items() if k not in drop})
+    assert {k: v for k, v in rest.summary.items() if k not in drop} == {
+        k: v for k, v in whole.summary.items() if k not in drop
+    }
     assert len(rest.snapshots) == len(whole.snapshots)
 
 
@@ -103,8 +117,7 @@ def test_biaxial_interrupted_in_consolidation_resumes(specimen_file, tmp_path):
     whole = _quiet(biaxial, load_specimen(path), 5e6, **kw)
     ckpt = tmp_path / "checkpoint.h5"
     with pytest.raises(Interrupted):
-        _quiet(biaxial, load_specimen(path), 5e6, control=Control(ckpt, stop_after_chunks=2),
-               **kw)
+        _quiet(biaxial, load_specimen(path), 5e6, control=Control(ckpt, stop_after_chunks=2), **kw)
     state = read_checkpoint(ckpt)
     assert state.stage == "consolidation" and state.stage_data["chunk"] == 2
     rest = _quiet(resume, state)
@@ -117,8 +130,7 @@ def test_checkpoint_write_is_atomic_and_damage_is_reported(specimen_file, tmp_pa
     spec = load_specimen(path)
     from gbmpp.protocols.ucs import start_ucs
 
-    state = start_ucs(spec, **{k: v for k, v in FAST.items()}, stop_fraction=0.8,
-                      snapshots=())
+    state = start_ucs(spec, **{k: v for k, v in FAST.items()}, stop_fraction=0.8, snapshots=())
     ckpt = write_checkpoint(tmp_path / "c.h5", state)
     good = ckpt.read_bytes()
     # a failed write (a dataset the engine refuses) leaves the previous file as it was
@@ -140,8 +152,7 @@ def test_checkpoint_write_is_atomic_and_damage_is_reported(specimen_file, tmp_pa
         read_checkpoint(tmp_path / "missing.h5")
 
 
-def test_cli_sigterm_then_resume_gives_the_uninterrupted_result(specimen_file, tmp_path,
-                                                                capsys):
+def test_cli_sigterm_then_resume_gives_the_uninterrupted_result(specimen_file, tmp_path, capsys):
     import json
     import os
     import signal
@@ -159,9 +170,22 @@ def test_cli_sigterm_then_resume_gives_the_uninterrupted_result(specimen_file, t
 
     cut = tmp_path / "cut"
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
-    proc = subprocess.Popen([sys.executable, "-m", "gbmpp.cli", "ucs", *args, "--out", str(cut),
-                             "--checkpoint-every", "0.2"], env=env, stderr=subprocess.PIPE,
-                            text=True)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "gbmpp.cli",
+            "ucs",
+            *args,
+            "--out",
+            str(cut),
+            "--checkpoint-every",
+            "0.2",
+        ],
+        env=env,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     deadline = time.monotonic() + 120
     while not (cut / "checkpoint.h5").exists() and proc.poll() is None:
         assert time.monotonic() < deadline, "no checkpoint appeared"
@@ -198,16 +222,19 @@ def test_same_seed_same_specimen_and_result_for_1_and_2_threads():
     for k in ra.history:
         np.testing.assert_array_equal(ra.history[k], rb.history[k], err_msg=k)
     drop = {"wall_time_s"}
-    assert ({k: v for k, v in ra.summary.items() if k not in drop}
-            == {k: v for k, v in rb.summary.items() if k not in drop})
+    assert {k: v for k, v in ra.summary.items() if k not in drop} == {
+        k: v for k, v in rb.summary.items() if k not in drop
+    }
 
 
 def test_stop_in_the_first_chunks_keeps_partial_results(specimen_file, tmp_path):
     from gbmpp.protocols import partial_result
 
     path, _ = specimen_file
-    for run in (lambda c: biaxial(load_specimen(path), 5e6, control=c, **FAST),  # consolidating
-                lambda c: ucs(load_specimen(path), control=c, **FAST)):  # 2 samples
+    for run in (
+        lambda c: biaxial(load_specimen(path), 5e6, control=c, **FAST),  # consolidating
+        lambda c: ucs(load_specimen(path), control=c, **FAST),
+    ):  # 2 samples
         with pytest.raises(Interrupted) as stop:
             _quiet(run, Control(stop_after_chunks=1))
         res = partial_result(stop.value.state)

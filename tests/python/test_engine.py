@@ -69,8 +69,12 @@ def test_energy_balance_of_damped_compression(box_packing):
 
     def totals():
         e = sim.energy()
-        return (e["work_boundary"] + e["work_body"], e["kinetic"] + e["strain"],
-                e["dissipated_damping"] + e["dissipated_friction"], e["dissipated_friction"])
+        return (
+            e["work_boundary"] + e["work_body"],
+            e["kinetic"] + e["strain"],
+            e["dissipated_damping"] + e["dissipated_friction"],
+            e["dissipated_friction"],
+        )
 
     w0, s0, d0, f0 = totals()
     sim.run(25000)
@@ -107,8 +111,9 @@ def test_energy_tracking_does_not_change_the_motion():
     runs = []
     for track in (True, False):
         sim = make_box_packing(nx=12, ny=12)
-        sim.bond_contacts(gbmpp.ParallelBond(pb_kn=1e13, pb_ks=4e12, pb_ten=2e5, pb_coh=4e5),
-                          gap=1e-4)
+        sim.bond_contacts(
+            gbmpp.ParallelBond(pb_kn=1e13, pb_ks=4e12, pb_ten=2e5, pb_coh=4e5), gap=1e-4
+        )
         sim.track_energy = track
         sim.run(3000)
         runs.append((np.array(sim.positions), sim.crack_counts()["total"]))
@@ -125,8 +130,9 @@ def test_spatial_sort_keeps_every_tag_and_its_forces():
     for k in range(4):
         w = ref.wall(k)
         sim.add_wall(w["point"], w["normal"], velocity=w["velocity"])
-    sim.bond_contacts(gbmpp.ParallelBond(pb_kn=1e13, pb_ks=4e12, pb_ten=1e12, pb_coh=1e12),
-                      gap=1e-4)
+    sim.bond_contacts(
+        gbmpp.ParallelBond(pb_kn=1e13, pb_ks=4e12, pb_ten=1e12, pb_coh=1e12), gap=1e-4
+    )
     sim.run(2000)  # loaded contacts with shear history, bonds carrying force
     tags = np.array(sim.tags)
     force = dict(zip(tags, map(tuple, np.array(sim.forces)), strict=True))

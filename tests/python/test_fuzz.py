@@ -37,26 +37,49 @@ from gbmpp.analysis import analyse_compression
 from gbmpp.rocks import GrainSize, LinearContact, Mineral, Rock
 
 EXAMPLES = {
-    "grain_size": 200, "mineral": 200, "linear_contact": 100, "rock": 250, "toml_text": 200,
-    "toml_mutated": 300, "toml_round_trip": 60, "constructor": 100, "add_discs": 250,
-    "parameters": 200, "walls": 150, "links": 200, "run_steps": 60, "tiny_system": 150,
-    "thresholds": 400, "specimen_args": 150, "cli": 300,
+    "grain_size": 200,
+    "mineral": 200,
+    "linear_contact": 100,
+    "rock": 250,
+    "toml_text": 200,
+    "toml_mutated": 300,
+    "toml_round_trip": 60,
+    "constructor": 100,
+    "add_discs": 250,
+    "parameters": 200,
+    "walls": 150,
+    "links": 200,
+    "run_steps": 60,
+    "tiny_system": 150,
+    "thresholds": 400,
+    "specimen_args": 150,
+    "cli": 300,
 }
 
 
 def fuzz(name: str) -> settings:
     # derandomize + no database: CI sees the same examples every run
-    return settings(max_examples=EXAMPLES[name], deadline=None, derandomize=True, database=None,
-                    suppress_health_check=[HealthCheck.too_slow,
-                                           HealthCheck.function_scoped_fixture])
+    return settings(
+        max_examples=EXAMPLES[name],
+        deadline=None,
+        derandomize=True,
+        database=None,
+        suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+    )
 
 
 # ----------------------------------------------------------------------------- value strategies
 HUGE_INT = st.integers(min_value=10**309, max_value=10**400)  # beyond the float range
 any_float = st.floats(allow_nan=True, allow_infinity=True)
-junk = st.one_of(st.none(), st.booleans(), st.text(max_size=4), st.lists(st.floats(), max_size=2),
-                 st.dictionaries(st.text(max_size=2), st.integers(), max_size=1),
-                 st.builds(object), HUGE_INT)
+junk = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.text(max_size=4),
+    st.lists(st.floats(), max_size=2),
+    st.dictionaries(st.text(max_size=2), st.integers(), max_size=1),
+    st.builds(object),
+    HUGE_INT,
+)
 
 
 def is_real(x: Any) -> bool:
@@ -113,8 +136,14 @@ def grain_sizes(draw: st.DrawFn) -> GrainSize:
 
 @st.composite
 def minerals(draw: st.DrawFn, name: str, fraction: float) -> Mineral:
-    return Mineral(name, fraction, draw(grain_sizes()), draw(st.floats(1000.0, 5000.0)), BOND,
-                   draw(st.sampled_from(["#999999", "red", "k"])))
+    return Mineral(
+        name,
+        fraction,
+        draw(grain_sizes()),
+        draw(st.floats(1000.0, 5000.0)),
+        BOND,
+        draw(st.sampled_from(["#999999", "red", "k"])),
+    )
 
 
 @st.composite
@@ -125,8 +154,14 @@ def mineral_sets(draw: st.DrawFn) -> tuple[Mineral, ...]:
     fractions = [float(f) for f in w / w.sum()]
     if draw(st.integers(0, 9)) == 9:
         fractions[0] = draw(st.floats(0.01, 1.0))  # a sum that is not 1
-    names = draw(st.lists(st.sampled_from(["quartz", "mica", "feldspar", "q", "x"]), min_size=k,
-                          max_size=k, unique=draw(st.integers(0, 9)) < 9))
+    names = draw(
+        st.lists(
+            st.sampled_from(["quartz", "mica", "feldspar", "q", "x"]),
+            min_size=k,
+            max_size=k,
+            unique=draw(st.integers(0, 9)) < 9,
+        )
+    )
     return tuple(draw(minerals(n, f)) for n, f in zip(names, fractions, strict=True))
 
 
@@ -134,23 +169,31 @@ def mineral_sets(draw: st.DrawFn) -> tuple[Mineral, ...]:
 def valid_rocks(draw: st.DrawFn) -> Rock:
     """A rock that passes validation: radius_min from the smallest grain size."""
     names = draw(st.lists(st.text(min_size=1, max_size=8), min_size=1, max_size=4, unique=True))
-    w = np.array(draw(st.lists(st.floats(0.05, 1.0), min_size=len(names),
-                               max_size=len(names))))
+    w = np.array(draw(st.lists(st.floats(0.05, 1.0), min_size=len(names), max_size=len(names))))
     ms = tuple(draw(minerals(n, float(f))) for n, f in zip(names, w / w.sum(), strict=True))
     ratio = draw(st.floats(1.0, 2.0))
     r_max = 0.5 * min(m.grain_size.mean for m in ms) * draw(st.floats(0.05, 0.99))
     notes = draw(st.dictionaries(st.text(max_size=8), st.text(max_size=20), max_size=3))
-    return Rock(draw(st.text(min_size=1, max_size=10)), ms, JOINT,
-                LinearContact(draw(st.floats(1e6, 1e11)), draw(st.floats(1.0, 5.0)),
-                              draw(st.floats(0.0, 1.0))),
-                r_max / ratio, ratio, draw(st.floats(*rocks.POROSITY_RANGE)),
-                draw(st.floats(1e3, 1e8)), notes)
+    return Rock(
+        draw(st.text(min_size=1, max_size=10)),
+        ms,
+        JOINT,
+        LinearContact(
+            draw(st.floats(1e6, 1e11)), draw(st.floats(1.0, 5.0)), draw(st.floats(0.0, 1.0))
+        ),
+        r_max / ratio,
+        ratio,
+        draw(st.floats(*rocks.model.POROSITY_RANGE)),
+        draw(st.floats(1e3, 1e8)),
+        notes,
+    )
 
 
 # ---------------------------------------------------------------------------- rocks: fields
 @st.composite
-def some_broken(draw: st.DrawFn, spec: dict[str, tuple[st.SearchStrategy, st.SearchStrategy]]
-                ) -> dict[str, Any]:
+def some_broken(
+    draw: st.DrawFn, spec: dict[str, tuple[st.SearchStrategy, st.SearchStrategy]]
+) -> dict[str, Any]:
     """Field values: good ones, except 0–3 fields drawn from their wild strategy (which may
     still give a good value: the oracle decides)."""
     wild = draw(st.sets(st.sampled_from(sorted(spec)), max_size=3))
@@ -161,10 +204,12 @@ def wild_number(lo: float, hi: float) -> st.SearchStrategy[Any]:
     return st.one_of(st.sampled_from([0.0, -0.0, -lo, lo, hi, 2 * hi]), any_float, junk)
 
 
-GRAIN_SIZE_SPEC = {"d_min": (st.floats(1e-4, 1e-3), wild_number(1e-4, 1e-2)),
-                   "d_max": (st.floats(1e-3, 1e-2), wild_number(1e-4, 1e-2)),
-                   "mean": (st.floats(1e-4, 1e-2), wild_number(1e-4, 1e-2)),
-                   "sd": (st.floats(0.0, 5e-5), wild_number(1e-5, 1e-2))}
+GRAIN_SIZE_SPEC = {
+    "d_min": (st.floats(1e-4, 1e-3), wild_number(1e-4, 1e-2)),
+    "d_max": (st.floats(1e-3, 1e-2), wild_number(1e-4, 1e-2)),
+    "mean": (st.floats(1e-4, 1e-2), wild_number(1e-4, 1e-2)),
+    "sd": (st.floats(0.0, 5e-5), wild_number(1e-5, 1e-2)),
+}
 
 
 @fuzz("grain_size")
@@ -194,7 +239,8 @@ MINERAL_SPEC = {
     "grain_size": (grain_sizes(), st.one_of(junk, st.just((1e-3, 2e-3)))),
     "density": (st.floats(1e3, 5e3), wild_number(1e3, 5e3)),
     "bond": (st.just(BOND), st.one_of(st.just(JOINT), junk)),
-    "color": (st.sampled_from(["#999999", "red"]), junk)}
+    "color": (st.sampled_from(["#999999", "red"]), junk),
+}
 
 
 @fuzz("mineral")
@@ -218,9 +264,11 @@ def test_mineral_fields(f: dict[str, Any]) -> None:
         assert 0 < m.fraction <= 1 and m.density > 0
 
 
-CONTACT_SPEC = {"emod": (st.floats(1e6, 1e11), wild_number(1e6, 1e11)),
-                "kratio": (st.floats(1.0, 5.0), wild_number(1.0, 5.0)),
-                "fric": (st.floats(0.0, 1.0), wild_number(0.0, 1.0))}
+CONTACT_SPEC = {
+    "emod": (st.floats(1e6, 1e11), wild_number(1e6, 1e11)),
+    "kratio": (st.floats(1.0, 5.0), wild_number(1.0, 5.0)),
+    "fric": (st.floats(0.0, 1.0), wild_number(0.0, 1.0)),
+}
 
 
 @fuzz("linear_contact")
@@ -234,17 +282,23 @@ def test_linear_contact_fields(f: dict[str, Any]) -> None:
 
 ROCK_SPEC = {
     "name": (st.text(min_size=1, max_size=6), st.one_of(st.just(""), junk)),
-    "minerals": (mineral_sets(), st.one_of(st.just(()), junk, st.lists(junk, min_size=1,
-                                                                        max_size=2))),
+    "minerals": (
+        mineral_sets(),
+        st.one_of(st.just(()), junk, st.lists(junk, min_size=1, max_size=2)),
+    ),
     "joint": (st.just(JOINT), st.one_of(st.just(BOND), junk)),
     "contact": (st.just(LinearContact(1e9, 2.5)), junk),
     "radius_min": (st.floats(1e-6, 1e-4), wild_number(1e-6, 2e-3)),
     "radius_ratio": (st.floats(1.0, 2.0), wild_number(1.0, 2.0)),
-    "porosity": (st.floats(*rocks.POROSITY_RANGE), wild_number(*rocks.POROSITY_RANGE)),
+    "porosity": (st.floats(*rocks.model.POROSITY_RANGE), wild_number(*rocks.model.POROSITY_RANGE)),
     "isotropic_stress": (st.floats(1e3, 1e8), wild_number(1e3, 1e8)),
-    "notes": (st.dictionaries(st.text(max_size=3), st.text(max_size=3), max_size=2),
-              st.one_of(junk, st.dictionaries(st.text(max_size=3), st.integers(), min_size=1,
-                                              max_size=1)))}
+    "notes": (
+        st.dictionaries(st.text(max_size=3), st.text(max_size=3), max_size=2),
+        st.one_of(
+            junk, st.dictionaries(st.text(max_size=3), st.integers(), min_size=1, max_size=1)
+        ),
+    ),
+}
 
 
 @fuzz("rock")
@@ -254,22 +308,25 @@ def test_rock_fields(f: dict[str, Any]) -> None:
     if not (isinstance(f["name"], str) and f["name"]):
         bad["name"] = ("rock name",)
     minerals_ = f["minerals"]
-    if not isinstance(minerals_, tuple | list) or not all(isinstance(m, Mineral)
-                                                          for m in minerals_):
+    if not isinstance(minerals_, tuple | list) or not all(
+        isinstance(m, Mineral) for m in minerals_
+    ):
         bad["minerals"] = ("minerals",)
     if not isinstance(f["joint"], gbmpp.SmoothJoint):
         bad["joint"] = ("joint",)
     if not isinstance(f["contact"], LinearContact):
         bad["contact"] = ("contact",)
     notes = f["notes"]
-    if not (isinstance(notes, dict) and all(isinstance(k, str) and isinstance(v, str)
-                                            for k, v in notes.items())):
+    if not (
+        isinstance(notes, dict)
+        and all(isinstance(k, str) and isinstance(v, str) for k, v in notes.items())
+    ):
         bad["notes"] = ("notes",)
     if not positive(f["radius_min"]):
         bad["radius_min"] = ("radius_min",)
     if not (finite(f["radius_ratio"]) and float(f["radius_ratio"]) >= 1):
         bad["radius_ratio"] = ("radius_ratio",)
-    lo, hi = rocks.POROSITY_RANGE
+    lo, hi = rocks.model.POROSITY_RANGE
     if not (finite(f["porosity"]) and lo <= float(f["porosity"]) <= hi):
         bad["porosity"] = ("porosity",)
     if not positive(f["isotropic_stress"]):
@@ -281,7 +338,7 @@ def test_rock_fields(f: dict[str, Any]) -> None:
             bad["empty"] = ("minerals",)
         elif len(set(names)) != len(names):
             bad["names"] = ("names",)
-        elif abs(sum(m.fraction for m in minerals_) - 1) > rocks.FRACTION_TOLERANCE:
+        elif abs(sum(m.fraction for m in minerals_) - 1) > rocks.model.FRACTION_TOLERANCE:
             bad["sum"] = ("fractions",)
         elif "radius_min" not in bad and "radius_ratio" not in bad:
             r_max = float(f["radius_min"]) * float(f["radius_ratio"])
@@ -295,15 +352,48 @@ def test_rock_fields(f: dict[str, Any]) -> None:
 
 
 # ------------------------------------------------------------------------------- rocks: TOML
-TOML_BITS = ["name", "radius_min", "porosity", "[contact]", "[joint]", "[[minerals]]",
-             "[minerals.bond]", "=", " = ", "\n", "'", '"', "[", "]", "{", "}", ",", ".", "#",
-             "1", "-1", "1e400", "nan", "inf", "true", "0x1F", "1979-05-27", "emod", "pb_ten",
-             "\x00", "\\u00e9", '"""', "é", "\t"]
+TOML_BITS = [
+    "name",
+    "radius_min",
+    "porosity",
+    "[contact]",
+    "[joint]",
+    "[[minerals]]",
+    "[minerals.bond]",
+    "=",
+    " = ",
+    "\n",
+    "'",
+    '"',
+    "[",
+    "]",
+    "{",
+    "}",
+    ",",
+    ".",
+    "#",
+    "1",
+    "-1",
+    "1e400",
+    "nan",
+    "inf",
+    "true",
+    "0x1F",
+    "1979-05-27",
+    "emod",
+    "pb_ten",
+    "\x00",
+    "\\u00e9",
+    '"""',
+    "é",
+    "\t",
+]
 
 
 @fuzz("toml_text")
-@given(st.lists(st.one_of(st.sampled_from(TOML_BITS), st.text(max_size=3)), max_size=25)
-       .map("".join))
+@given(
+    st.lists(st.one_of(st.sampled_from(TOML_BITS), st.text(max_size=3)), max_size=25).map("".join)
+)
 def test_random_toml_text(text: str) -> None:
     try:
         rock = rocks.loads_rock(text, source="fuzz.toml")
@@ -315,16 +405,32 @@ def test_random_toml_text(text: str) -> None:
 
 # a value of every TOML type, good and bad
 toml_values = st.one_of(
-    any_float, st.integers(-10, 10), st.integers(-2**63, 2**63), HUGE_INT, st.booleans(),
-    st.text(max_size=5), st.lists(st.integers(), max_size=2),
+    any_float,
+    st.integers(-10, 10),
+    st.integers(-(2**63), 2**63),
+    HUGE_INT,
+    st.booleans(),
+    st.text(max_size=5),
+    st.lists(st.integers(), max_size=2),
     st.dictionaries(st.sampled_from(["a", "pb_ten"]), st.integers(), max_size=1),
-    st.datetimes(), st.floats(1e-4, 1e-2), st.floats(0.1, 0.4))
+    st.datetimes(),
+    st.floats(1e-4, 1e-2),
+    st.floats(0.1, 0.4),
+)
 # the words an error may use for a key (beside the key itself)
-RELATED = {"minerals": ("fractions",), "d_min": ("grain size", "d_max"),
-           "d_max": ("grain size", "d_min"), "radius_min": ("radius_max", "grain size"),
-           "radius_ratio": ("radius_max", "grain size"),
-           "fraction": ("fractions",), "name": ("names",), "pb_kn": ("pb_ks",),
-           "pb_ks": ("pb_kn",), "pb_emod": ("pb_kratio",), "pb_kratio": ("pb_emod",)}
+RELATED = {
+    "minerals": ("fractions",),
+    "d_min": ("grain size", "d_max"),
+    "d_max": ("grain size", "d_min"),
+    "radius_min": ("radius_max", "grain size"),
+    "radius_ratio": ("radius_max", "grain size"),
+    "fraction": ("fractions",),
+    "name": ("names",),
+    "pb_kn": ("pb_ks",),
+    "pb_ks": ("pb_kn",),
+    "pb_emod": ("pb_kratio",),
+    "pb_kratio": ("pb_emod",),
+}
 
 
 def _leaves(tree: Any, path: tuple = ()) -> list[tuple]:
@@ -397,7 +503,9 @@ def _numbers(tree: Any) -> list[float]:
 @given(valid_rocks())
 def test_valid_rock_toml_round_trip(rock: Rock) -> None:
     assert rocks.loads_rock(tomli_w.dumps(rock.to_dict())) == rock
-    assert all(math.isfinite(v) for v in gbmpp.heterogeneity.design_heterogeneity(rock).values())
+    assert all(
+        math.isfinite(v) for v in gbmpp.rocks.heterogeneity.design_heterogeneity(rock).values()
+    )
 
 
 def test_rock_file_errors_name_the_file(tmp_path: Path) -> None:
@@ -430,25 +538,31 @@ def test_rock_field_regressions() -> None:
     with pytest.raises(ValueError, match=r"rock name = 5"):
         dataclasses.replace(rocks.ldb_granite(), name=5)
     with pytest.raises(ValueError, match=r"\[joint\]: sj_kn = an integer of 401 digits"):
-        rocks.loads_rock(tomli_w.dumps(rocks.ldb_granite().to_dict() | {
-            "joint": {"sj_kn": 10**400, "sj_ks": 1.0}}))
+        rocks.loads_rock(
+            tomli_w.dumps(
+                rocks.ldb_granite().to_dict() | {"joint": {"sj_kn": 10**400, "sj_ks": 1.0}}
+            )
+        )
 
 
 # ------------------------------------------------------------------------- Simulation: building
 CONSTRUCTOR_SPEC = {
     "thickness": (st.floats(1e-3, 10.0), any_float),
     "damping": (st.floats(0.0, 0.99), any_float),
-    "gravity": (st.tuples(st.floats(-20, 20), st.floats(-20, 20)),
-                st.one_of(st.tuples(any_float, any_float), st.lists(st.floats(-1, 1),
-                                                                    max_size=3))),
-    "threads": (st.one_of(st.none(), st.integers(1, 4)), st.integers(-3, 4))}
+    "gravity": (
+        st.tuples(st.floats(-20, 20), st.floats(-20, 20)),
+        st.one_of(st.tuples(any_float, any_float), st.lists(st.floats(-1, 1), max_size=3)),
+    ),
+    "threads": (st.one_of(st.none(), st.integers(1, 4)), st.integers(-3, 4)),
+}
 
 
 @fuzz("constructor")
 @given(some_broken(CONSTRUCTOR_SPEC))
 def test_simulation_constructor(f: dict[str, Any]) -> None:
-    thickness, damping, gravity, threads = (f[k] for k in ("thickness", "damping", "gravity",
-                                                          "threads"))
+    thickness, damping, gravity, threads = (
+        f[k] for k in ("thickness", "damping", "gravity", "threads")
+    )
     bad: dict[str, tuple[str, ...]] = {}
     if not positive(thickness):
         bad["thickness"] = ("thickness",)
@@ -459,8 +573,12 @@ def test_simulation_constructor(f: dict[str, Any]) -> None:
         bad["gravity"] = ("gravity",)
     if threads is not None and threads < 1:
         bad["threads"] = ("threads",)
-    sim = expect(lambda: gbmpp.Simulation(thickness=thickness, damping=damping, gravity=gravity,
-                                          num_threads=threads), bad)
+    sim = expect(
+        lambda: gbmpp.Simulation(
+            thickness=thickness, damping=damping, gravity=gravity, num_threads=threads
+        ),
+        bad,
+    )
     if sim is not None:
         sim.add_discs([[0.0, 0.0], [1.99e-3, 0.0]], 1e-3, 2600.0)
         sim.set_linear(kn=1e6, ks=4e5)
@@ -491,15 +609,26 @@ def float_arrays(shape: Any) -> st.SearchStrategy[np.ndarray]:
 @st.composite
 def disc_inputs(draw: st.DrawFn) -> tuple[Any, Any, Any]:
     n = draw(st.integers(0, 6))
-    pos = draw(st.one_of(float_arrays((n, 2)), float_arrays((n, 2)),
-                         float_arrays(hnp.array_shapes(min_dims=0, max_dims=3, max_side=3))))
+    pos = draw(
+        st.one_of(
+            float_arrays((n, 2)),
+            float_arrays((n, 2)),
+            float_arrays(hnp.array_shapes(min_dims=0, max_dims=3, max_side=3)),
+        )
+    )
     if draw(st.booleans()):
         pos = pos.tolist()  # nested lists, as users write them
 
     def column(lo: float, hi: float) -> st.SearchStrategy[Any]:
         good = hnp.arrays(np.float64, n, elements=st.floats(lo, hi))
-        return st.one_of(st.floats(lo, hi), any_float, good, good, float_arrays(n),
-                         float_arrays(hnp.array_shapes(min_dims=1, max_dims=2, max_side=7)))
+        return st.one_of(
+            st.floats(lo, hi),
+            any_float,
+            good,
+            good,
+            float_arrays(n),
+            float_arrays(hnp.array_shapes(min_dims=1, max_dims=2, max_side=7)),
+        )
 
     return pos, draw(column(1e-4, 1e-2)), draw(column(1e3, 5e3))
 
@@ -543,22 +672,39 @@ def test_add_discs_random_arrays(args: tuple[Any, Any, Any]) -> None:
     assert np.all(np.isfinite(sim.masses)) and np.all(sim.masses > 0)
 
 
-kwarg = st.one_of(st.none(), st.floats(1e3, 1e9), st.floats(1e3, 1e9), any_float,
-                  st.sampled_from([0.0, -1.0]))
+kwarg = st.one_of(
+    st.none(), st.floats(1e3, 1e9), st.floats(1e3, 1e9), any_float, st.sampled_from([0.0, -1.0])
+)
 
 
 @fuzz("parameters")
-@given(kn=kwarg, ks=kwarg, emod=kwarg, kratio=st.one_of(kwarg, st.floats(1.0, 5.0)),
-       fric=st.one_of(st.floats(0.0, 1.0), any_float),
-       damping=st.one_of(st.floats(0, 1), any_float),
-       dt_factor=st.one_of(st.floats(0.0, 1.0), st.floats(0.9, 2.0), any_float),
-       steps=st.integers(0, 50))
-def test_contact_model_damping_timestep(kn: Any, ks: Any, emod: Any, kratio: Any, fric: float,
-                                        damping: float, dt_factor: float, steps: int) -> None:
+@given(
+    kn=kwarg,
+    ks=kwarg,
+    emod=kwarg,
+    kratio=st.one_of(kwarg, st.floats(1.0, 5.0)),
+    fric=st.one_of(st.floats(0.0, 1.0), any_float),
+    damping=st.one_of(st.floats(0, 1), any_float),
+    dt_factor=st.one_of(st.floats(0.0, 1.0), st.floats(0.9, 2.0), any_float),
+    steps=st.integers(0, 50),
+)
+def test_contact_model_damping_timestep(
+    kn: Any,
+    ks: Any,
+    emod: Any,
+    kratio: Any,
+    fric: float,
+    damping: float,
+    dt_factor: float,
+    steps: int,
+) -> None:
     sim = gbmpp.Simulation(num_threads=1)
     sim.add_discs([[0.0, 0.0], [1.99e-3, 0.0], [0.0, 2.1e-3]], 1e-3, 2600.0)
-    kw = {k: v for k, v in (("kn", kn), ("ks", ks), ("emod", emod), ("kratio", kratio))
-          if v is not None}
+    kw = {
+        k: v
+        for k, v in (("kn", kn), ("ks", ks), ("emod", emod), ("kratio", kratio))
+        if v is not None
+    }
     direct, deform = kn is not None or ks is not None, emod is not None or kratio is not None
 
     def fine(x: Any, strict: bool) -> bool:
@@ -611,14 +757,18 @@ def test_contact_model_damping_timestep(kn: Any, ks: Any, emod: Any, kratio: Any
     assert np.all(np.isfinite(sim.positions)) and np.all(np.isfinite(sim.velocities))
 
 
-vec2 = st.one_of(st.tuples(st.floats(-1.0, 1.0), st.floats(-1.0, 1.0)),
-                 st.tuples(any_float, any_float), st.lists(st.floats(-1, 1), max_size=3),
-                 st.just((0.0, 0.0)), st.just((1e-200, 0.0)), st.just((1e200, 1e200)))
+vec2 = st.one_of(
+    st.tuples(st.floats(-1.0, 1.0), st.floats(-1.0, 1.0)),
+    st.tuples(any_float, any_float),
+    st.lists(st.floats(-1, 1), max_size=3),
+    st.just((0.0, 0.0)),
+    st.just((1e-200, 0.0)),
+    st.just((1e200, 1e200)),
+)
 
 
 @fuzz("walls")
-@given(point=vec2, normal=vec2, velocity=vec2,
-       fric=st.one_of(st.floats(0.0, 1.0), any_float))
+@given(point=vec2, normal=vec2, velocity=vec2, fric=st.one_of(st.floats(0.0, 1.0), any_float))
 def test_add_wall(point: Any, normal: Any, velocity: Any, fric: Any) -> None:
     sim = new_sim()
     sim.add_discs([[0.0, 0.5]], 1e-3, 2600.0)
@@ -654,8 +804,9 @@ def test_add_wall(point: Any, normal: Any, velocity: Any, fric: Any) -> None:
     assert np.all(np.isfinite(sim.positions)) and np.all(np.isfinite(sim.wall_forces()))
 
 
-pb_field = st.one_of(st.floats(0.0, 1e8), st.floats(0.0, 1e8), any_float,
-                     st.sampled_from([0.0, -1.0, 90.0]))
+pb_field = st.one_of(
+    st.floats(0.0, 1e8), st.floats(0.0, 1e8), any_float, st.sampled_from([0.0, -1.0, 90.0])
+)
 
 
 @st.composite
@@ -667,10 +818,15 @@ def bond_kwargs(draw: st.DrawFn) -> dict[str, Any]:
     if mode in ("direct", "both"):
         kw["pb_ks"] = draw(st.one_of(st.floats(1e9, 1e14), any_float))
     if mode in ("deform", "both"):
-        kw |= {"pb_emod": draw(st.one_of(st.floats(1e6, 1e11), any_float)),
-               "pb_kratio": draw(st.one_of(st.floats(1.0, 5.0), any_float))}
-    for name, strat in (("pb_fa", st.floats(0.0, 89.0)), ("pb_rmul", st.floats(0.1, 2.0)),
-                        ("pb_mcf", st.floats(0.0, 1.0))):
+        kw |= {
+            "pb_emod": draw(st.one_of(st.floats(1e6, 1e11), any_float)),
+            "pb_kratio": draw(st.one_of(st.floats(1.0, 5.0), any_float)),
+        }
+    for name, strat in (
+        ("pb_fa", st.floats(0.0, 89.0)),
+        ("pb_rmul", st.floats(0.1, 2.0)),
+        ("pb_mcf", st.floats(0.0, 1.0)),
+    ):
         if draw(st.booleans()):
             kw[name] = draw(st.one_of(strat, any_float))
     return kw
@@ -697,19 +853,34 @@ def bond_problems(kw: dict[str, Any]) -> dict[str, tuple[str, ...]]:
     return bad
 
 
-tag_lists = st.lists(st.one_of(st.integers(0, 3), st.integers(0, 3), st.integers(-3, 8)),
-                     max_size=4)
+tag_lists = st.lists(
+    st.one_of(st.integers(0, 3), st.integers(0, 3), st.integers(-3, 8)), max_size=4
+)
 
 
 @fuzz("links")
-@given(kw=bond_kwargs(), a=tag_lists, b=tag_lists, ja=tag_lists, jb=tag_lists,
-       normals=st.one_of(vec2, float_arrays(st.tuples(st.integers(0, 4), st.just(2)))),
-       joint_values=st.lists(st.one_of(st.floats(0.0, 80.0), any_float), min_size=8,
-                             max_size=8),
-       bonded=st.booleans(), nested=st.booleans())
+@given(
+    kw=bond_kwargs(),
+    a=tag_lists,
+    b=tag_lists,
+    ja=tag_lists,
+    jb=tag_lists,
+    normals=st.one_of(vec2, float_arrays(st.tuples(st.integers(0, 4), st.just(2)))),
+    joint_values=st.lists(st.one_of(st.floats(0.0, 80.0), any_float), min_size=8, max_size=8),
+    bonded=st.booleans(),
+    nested=st.booleans(),
+)
 def test_bonds_and_joints_with_bad_tags_or_params(
-        kw: dict[str, Any], a: list[int], b: list[int], ja: list[int], jb: list[int],
-        normals: Any, joint_values: list[float], bonded: bool, nested: bool) -> None:
+    kw: dict[str, Any],
+    a: list[int],
+    b: list[int],
+    ja: list[int],
+    jb: list[int],
+    normals: Any,
+    joint_values: list[float],
+    bonded: bool,
+    nested: bool,
+) -> None:
     sim = new_sim()
     sim.add_discs([[0.0, 0.0], [2e-3, 0.0], [0.0, 2e-3], [2e-3, 2e-3]], 1e-3, 2600.0)
     bond = expect(lambda: gbmpp.ParallelBond(**kw), bond_problems(kw))
@@ -720,8 +891,7 @@ def test_bonds_and_joints_with_bad_tags_or_params(
         if len(ta) != len(tb) or nested:
             return {"shape": ("tags_a",)}
         pairs = [frozenset(p) for p in zip(ta, tb, strict=True)]
-        if any(not 0 <= t < 4 for t in ta + tb) or any(x == y for x, y in zip(ta, tb,
-                                                                               strict=True)):
+        if any(not 0 <= t < 4 for t in ta + tb) or any(x == y for x, y in zip(ta, tb, strict=True)):
             return {"tags": ("tag",)}
         if len(set(pairs)) != len(pairs) or set(pairs) & taken:
             return {"pairs": ("tag",)}
@@ -734,10 +904,21 @@ def test_bonds_and_joints_with_bad_tags_or_params(
     assert len(sim.bonds()["tag_a"]) == len(bonded_pairs)
 
     names = ("sj_kn", "sj_ks", "sj_fric", "sj_da", "sj_ten", "sj_coh", "sj_fa", "sj_rmul")
-    jkw = dict(zip(names, (v * 1e12 if n in ("sj_kn", "sj_ks") else v
-                           for n, v in zip(names, joint_values, strict=True)), strict=True))
-    jbad = {n: (n,) for n in ("sj_kn", "sj_ks", "sj_fric", "sj_ten", "sj_coh")
-            if not (finite(jkw[n]) and jkw[n] >= 0)}
+    jkw = dict(
+        zip(
+            names,
+            (
+                v * 1e12 if n in ("sj_kn", "sj_ks") else v
+                for n, v in zip(names, joint_values, strict=True)
+            ),
+            strict=True,
+        )
+    )
+    jbad = {
+        n: (n,)
+        for n in ("sj_kn", "sj_ks", "sj_fric", "sj_ten", "sj_coh")
+        if not (finite(jkw[n]) and jkw[n] >= 0)
+    }
     jbad |= {n: (n,) for n in ("sj_da", "sj_fa") if not 0 <= jkw[n] < 90}
     if not positive(jkw["sj_rmul"]):
         jbad["sj_rmul"] = ("sj_rmul",)
@@ -760,9 +941,15 @@ def test_bonds_and_joints_with_bad_tags_or_params(
 
 
 @fuzz("run_steps")
-@given(st.one_of(st.integers(-5, 300), st.floats(-5, 5).filter(lambda x: x != int(x)),
-                 st.booleans(), st.text("0123456789", min_size=1, max_size=3),
-                 st.just(np.int64(7))))
+@given(
+    st.one_of(
+        st.integers(-5, 300),
+        st.floats(-5, 5).filter(lambda x: x != int(x)),
+        st.booleans(),
+        st.text("0123456789", min_size=1, max_size=3),
+        st.just(np.int64(7)),
+    )
+)
 def test_run_steps_argument(n_steps: Any) -> None:
     sim = new_sim()
     sim.add_discs([[0.0, 0.0], [1.9e-3, 0.0]], 1e-3, 2600.0)
@@ -779,40 +966,71 @@ def tiny_systems(draw: st.DrawFn) -> dict[str, Any]:
     r0 = draw(st.floats(1e-4, 1e-1))
     radii = r0 * np.array(draw(st.lists(st.floats(0.2, 2.0), min_size=n, max_size=n)))
     box = 2.0 * r0 * (math.sqrt(n) + draw(st.floats(0.0, 3.0)))
-    xy = box * np.array(draw(st.lists(st.tuples(st.floats(0, 1), st.floats(0, 1)), min_size=n,
-                                      max_size=n)))
+    xy = box * np.array(
+        draw(st.lists(st.tuples(st.floats(0, 1), st.floats(0, 1)), min_size=n, max_size=n))
+    )
     return {
-        "positions": xy, "radii": radii, "box": box,
-        "density": draw(st.floats(100.0, 2e4)), "thickness": draw(st.floats(0.01, 10.0)),
-        "contact": draw(st.one_of(
-            st.fixed_dictionaries({"kn": st.floats(1e2, 1e12), "ks": st.floats(0, 1e12)}),
-            st.fixed_dictionaries({"emod": st.floats(1e6, 1e11),
-                                   "kratio": st.floats(0.5, 5.0)}))),
-        "fric": draw(st.floats(0.0, 2.0)), "damping": draw(st.floats(0.0, 0.999)),
+        "positions": xy,
+        "radii": radii,
+        "box": box,
+        "density": draw(st.floats(100.0, 2e4)),
+        "thickness": draw(st.floats(0.01, 10.0)),
+        "contact": draw(
+            st.one_of(
+                st.fixed_dictionaries({"kn": st.floats(1e2, 1e12), "ks": st.floats(0, 1e12)}),
+                st.fixed_dictionaries(
+                    {"emod": st.floats(1e6, 1e11), "kratio": st.floats(0.5, 5.0)}
+                ),
+            )
+        ),
+        "fric": draw(st.floats(0.0, 2.0)),
+        "damping": draw(st.floats(0.0, 0.999)),
         "gravity": draw(st.tuples(st.floats(-20, 20), st.floats(-20, 20))),
-        "speed": draw(st.floats(0.0, 10.0)), "walls": draw(st.booleans()),
-        "wall_speed": draw(st.floats(0.0, 0.5)), "bonds": draw(st.integers(0, 4)),
-        "joints": draw(st.integers(0, 4)), "dt_factor": draw(st.sampled_from([0.0, 0.5, 0.9])),
-        "steps": draw(st.integers(1, 300)), "seed": draw(st.integers(0, 2**16)),
-        "pb": draw(st.fixed_dictionaries({
-            "pb_emod": st.floats(1e6, 1e11), "pb_kratio": st.floats(1.0, 5.0),
-            "pb_ten": st.floats(0.0, 1e9), "pb_coh": st.floats(0.0, 1e9),
-            "pb_fa": st.floats(0.0, 89.0), "pb_rmul": st.floats(0.1, 2.0),
-            "pb_mcf": st.floats(0.0, 1.0)})),
-        "sj": draw(st.fixed_dictionaries({
-            "sj_kn": st.floats(1e9, 1e14), "sj_ks": st.floats(1e9, 1e14),
-            "sj_fric": st.floats(0.0, 2.0), "sj_da": st.floats(0.0, 60.0),
-            "sj_ten": st.floats(0.0, 1e9), "sj_coh": st.floats(0.0, 1e9),
-            "sj_fa": st.floats(0.0, 89.0), "sj_rmul": st.floats(0.1, 2.0),
-            "bonded": st.booleans()})),
+        "speed": draw(st.floats(0.0, 10.0)),
+        "walls": draw(st.booleans()),
+        "wall_speed": draw(st.floats(0.0, 0.5)),
+        "bonds": draw(st.integers(0, 4)),
+        "joints": draw(st.integers(0, 4)),
+        "dt_factor": draw(st.sampled_from([0.0, 0.5, 0.9])),
+        "steps": draw(st.integers(1, 300)),
+        "seed": draw(st.integers(0, 2**16)),
+        "pb": draw(
+            st.fixed_dictionaries(
+                {
+                    "pb_emod": st.floats(1e6, 1e11),
+                    "pb_kratio": st.floats(1.0, 5.0),
+                    "pb_ten": st.floats(0.0, 1e9),
+                    "pb_coh": st.floats(0.0, 1e9),
+                    "pb_fa": st.floats(0.0, 89.0),
+                    "pb_rmul": st.floats(0.1, 2.0),
+                    "pb_mcf": st.floats(0.0, 1.0),
+                }
+            )
+        ),
+        "sj": draw(
+            st.fixed_dictionaries(
+                {
+                    "sj_kn": st.floats(1e9, 1e14),
+                    "sj_ks": st.floats(1e9, 1e14),
+                    "sj_fric": st.floats(0.0, 2.0),
+                    "sj_da": st.floats(0.0, 60.0),
+                    "sj_ten": st.floats(0.0, 1e9),
+                    "sj_coh": st.floats(0.0, 1e9),
+                    "sj_fa": st.floats(0.0, 89.0),
+                    "sj_rmul": st.floats(0.1, 2.0),
+                    "bonded": st.booleans(),
+                }
+            )
+        ),
     }
 
 
 @fuzz("tiny_system")
 @given(tiny_systems())
 def test_tiny_valid_system_stays_finite(p: dict[str, Any]) -> None:
-    sim = gbmpp.Simulation(damping=p["damping"], gravity=p["gravity"],
-                           thickness=p["thickness"], num_threads=1)
+    sim = gbmpp.Simulation(
+        damping=p["damping"], gravity=p["gravity"], thickness=p["thickness"], num_threads=1
+    )
     n = len(p["radii"])
     tags = sim.add_discs(p["positions"], p["radii"], p["density"])
     sim.set_linear(fric=p["fric"], **p["contact"])
@@ -828,14 +1046,15 @@ def test_tiny_valid_system_stays_finite(p: dict[str, Any]) -> None:
     pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
     order = rng.permutation(len(pairs))
     chosen = [pairs[k] for k in order]
-    bonds, joints = chosen[: p["bonds"]], chosen[p["bonds"]: p["bonds"] + p["joints"]]
+    bonds, joints = chosen[: p["bonds"]], chosen[p["bonds"] : p["bonds"] + p["joints"]]
     if bonds:
         a, b = np.array(bonds).T
         sim.add_parallel_bonds(tags[a], tags[b], gbmpp.ParallelBond(**p["pb"]))
     if joints:
         a, b = np.array(joints).T
-        sim.add_smooth_joints(tags[a], tags[b], gbmpp.SmoothJoint(**p["sj"]),
-                              rng.normal(size=(len(a), 2)) + 1e-3)
+        sim.add_smooth_joints(
+            tags[a], tags[b], gbmpp.SmoothJoint(**p["sj"]), rng.normal(size=(len(a), 2)) + 1e-3
+        )
     if p["dt_factor"] and math.isfinite(sim.stability_limit()):  # inf without contacts
         sim.timestep = p["dt_factor"] * sim.stability_limit()
     try:
@@ -865,12 +1084,17 @@ def histories(draw: st.DrawFn) -> tuple[list[np.ndarray], dict[str, Any]]:
         if kind == "random":
             col = draw(hnp.arrays(np.float64, m, elements=st.floats(-1e3, 1e3)))
         elif kind == "wild":  # any finite magnitude: overflow inside must not leak out
-            col = draw(hnp.arrays(np.float64, m, elements=st.floats(allow_nan=False,
-                                                                    allow_infinity=False)))
+            col = draw(
+                hnp.arrays(np.float64, m, elements=st.floats(allow_nan=False, allow_infinity=False))
+            )
         else:  # a loading curve: rising stress, strains proportional, noisy, cracks counted
             t = np.linspace(0, 1, m)
-            scale = (draw(st.floats(1e-4, 1e-2)), -draw(st.floats(0, 5e-3)),
-                     draw(st.floats(1e6, 3e8)), draw(st.floats(0, 1e3)))[k]
+            scale = (
+                draw(st.floats(1e-4, 1e-2)),
+                -draw(st.floats(0, 5e-3)),
+                draw(st.floats(1e6, 3e8)),
+                draw(st.floats(0, 1e3)),
+            )[k]
             shape = t if kind == "flat" and k != 2 else t * (1 - 0.5 * t**3)
             col = scale * (np.ones(m) if kind == "flat" and k == 2 else shape)
             if k == 3:
@@ -881,8 +1105,11 @@ def histories(draw: st.DrawFn) -> tuple[list[np.ndarray], dict[str, Any]]:
             col[draw(st.integers(0, m - 1))] = draw(st.sampled_from([np.nan, np.inf, -np.inf]))
         cols.append(col)
     kw = {}  # each argument: absent, good or wild (the last rarely)
-    for name, good in (("confinement", st.floats(0, 1e7)), ("crack_fraction", st.floats(0, 1)),
-                       ("cvs_fraction", st.floats(0, 1))):
+    for name, good in (
+        ("confinement", st.floats(0, 1e7)),
+        ("crack_fraction", st.floats(0, 1)),
+        ("cvs_fraction", st.floats(0, 1)),
+    ):
         pick = draw(st.integers(0, 3))
         if pick == 1 or pick == 2:
             kw[name] = draw(good)
@@ -896,8 +1123,7 @@ def histories(draw: st.DrawFn) -> tuple[list[np.ndarray], dict[str, Any]]:
 def test_thresholds_on_random_curves(h: tuple[list[np.ndarray], dict[str, Any]]) -> None:
     cols, kw = h
     names = ("axial_strain", "lateral_strain", "axial_stress", "cracks")
-    bad = {name: (name,) for name, c in zip(names, cols, strict=True)
-           if not np.all(np.isfinite(c))}
+    bad = {name: (name,) for name, c in zip(names, cols, strict=True) if not np.all(np.isfinite(c))}
     lengths = {len(c) for c in cols}
     if not bad and (len(lengths) > 1 or min(lengths) < 5):
         bad["length"] = ("length",)
@@ -918,8 +1144,15 @@ def test_thresholds_on_random_curves(h: tuple[list[np.ndarray], dict[str, Any]])
     assert t.peak_stress == np.max(s1) and s1[t.peak_index] == t.peak_stress
     for key, value in t.as_dict().items():
         assert not math.isinf(value), key  # finite, or NaN where documented
-    for key in ("ci_crack_onset", "ci_crack_fraction", "ci_lsr", "ci_cvs", "cd_volumetric",
-                "cd_axisymmetric", "ci_lsr_area"):
+    for key in (
+        "ci_crack_onset",
+        "ci_crack_fraction",
+        "ci_lsr",
+        "ci_cvs",
+        "cd_volumetric",
+        "cd_axisymmetric",
+        "ci_lsr_area",
+    ):
         value = getattr(t, key)
         assert math.isnan(value) or value in s1, key  # a stress on the curve
     assert math.isfinite(t.cd_volumetric) and math.isfinite(t.cd_axisymmetric)
@@ -929,8 +1162,9 @@ def test_threshold_regressions() -> None:
     # each gave a RuntimeWarning, a RankWarning, a bare numpy TypeError or a silent NaN peak
     s = np.linspace(0.0, 1e8, 20)
     with pytest.raises(ValueError, match=r"axial_stress\[3\] = nan"):
-        analyse_compression(s / 6e10, -s / 2.4e11, np.where(np.arange(20) == 3, np.nan, s),
-                            np.zeros(20))
+        analyse_compression(
+            s / 6e10, -s / 2.4e11, np.where(np.arange(20) == 3, np.nan, s), np.zeros(20)
+        )
     with pytest.raises(ValueError, match=r"axial_stress peaks at 0 Pa .*no loading"):
         analyse_compression(s, s, np.zeros(20), s)
     with pytest.raises(ValueError, match=r"axial_strain must be 1-D"):
@@ -951,43 +1185,81 @@ class _GenesisStarted(BaseException):  # not an Exception: nothing may catch it 
 
 
 SMALL = dataclasses.replace(
-    rocks.ldb_granite(), radius_min=0.4e-3,
-    minerals=tuple(dataclasses.replace(m, grain_size=GrainSize(2e-3, 4e-3))
-                   for m in rocks.ldb_granite().minerals))
-BAD_SIZES = st.one_of(st.sampled_from([0.0, -0.05, math.nan, math.inf, 1e-9, 1e6, True, "0.05",
-                                       None]), HUGE_INT)
+    rocks.ldb_granite(),
+    radius_min=0.4e-3,
+    minerals=tuple(
+        dataclasses.replace(m, grain_size=GrainSize(2e-3, 4e-3))
+        for m in rocks.ldb_granite().minerals
+    ),
+)
+BAD_SIZES = st.one_of(
+    st.sampled_from([0.0, -0.05, math.nan, math.inf, 1e-9, 1e6, True, "0.05", None]), HUGE_INT
+)
 
 
 @fuzz("specimen_args")
-@given(data=st.data(), shape=st.sampled_from(["rectangle", "disc"]),
-       broken=st.sets(st.sampled_from(["rock", "shape", "method", "seed", "threads", "size"]),
-                      min_size=1))
-def test_make_specimen_refuses_bad_arguments(data: st.DataObject, shape: str,
-                                             broken: set[str]) -> None:
+@given(
+    data=st.data(),
+    shape=st.sampled_from(["rectangle", "disc"]),
+    broken=st.sets(
+        st.sampled_from(["rock", "shape", "method", "seed", "threads", "size"]), min_size=1
+    ),
+)
+def test_make_specimen_refuses_bad_arguments(
+    data: st.DataObject, shape: str, broken: set[str]
+) -> None:
     # every case has at least one bad argument, and genesis is replaced by a tripwire
-    kw: dict[str, Any] = {"shape": shape, "width": 0.03, "height": 0.05, "diameter": 0.03,
-                          "seed": 1, "grain_method": "voids", "threads": None}
+    kw: dict[str, Any] = {
+        "shape": shape,
+        "width": 0.03,
+        "height": 0.05,
+        "diameter": 0.03,
+        "seed": 1,
+        "grain_method": "voids",
+        "threads": None,
+    }
     rock: Any = SMALL
     words: list[str] = []
     if "rock" in broken:
         rock = data.draw(st.one_of(junk, st.just(rocks.ldb_granite().to_dict())))
         words.append("rock")
     if "shape" in broken:
-        kw["shape"] = data.draw(st.one_of(st.sampled_from(["square", "", "Disc"]), junk)
-                                .filter(lambda v: v not in ("rectangle", "disc")))
+        kw["shape"] = data.draw(
+            st.one_of(st.sampled_from(["square", "", "Disc"]), junk).filter(
+                lambda v: v not in ("rectangle", "disc")
+            )
+        )
         words.append("shape")
     if "method" in broken:
-        kw["grain_method"] = data.draw(st.one_of(st.sampled_from(["voronoi", ""]), junk)
-                                       .filter(lambda v: v not in ("voids", "laguerre")))
+        kw["grain_method"] = data.draw(
+            st.one_of(st.sampled_from(["voronoi", ""]), junk).filter(
+                lambda v: v not in ("voids", "laguerre")
+            )
+        )
         words.append("grain method")
     if "seed" in broken:
-        kw["seed"] = data.draw(st.one_of(st.integers(max_value=-1), st.floats(), st.none(),
-                                         st.booleans(), st.text(max_size=3), st.builds(object)))
+        kw["seed"] = data.draw(
+            st.one_of(
+                st.integers(max_value=-1),
+                st.floats(),
+                st.none(),
+                st.booleans(),
+                st.text(max_size=3),
+                st.builds(object),
+            )
+        )
         words.append("seed")
     if "threads" in broken:
-        kw["threads"] = data.draw(st.one_of(st.integers(max_value=0), HUGE_INT,
-                                            st.integers(2**31, 2**70), st.floats(), st.booleans(),
-                                            st.text(max_size=2)))
+        kw["threads"] = data.draw(
+            st.one_of(
+                st.integers(max_value=0),
+                HUGE_INT,
+                st.integers(2**31, 2**70),
+                st.floats(),
+                st.booleans(),
+                st.text(max_size=2),
+            )
+        )
         words.append("threads")
     if "size" in broken or "shape" in broken:  # an unknown shape needs no size to fail
         names = ["width", "height"] if kw["shape"] == "rectangle" else ["diameter"]
@@ -996,7 +1268,7 @@ def test_make_specimen_refuses_bad_arguments(data: st.DataObject, shape: str,
         for name in data.draw(st.lists(st.sampled_from(names), min_size=1, unique=True)):
             kw[name] = data.draw(BAD_SIZES)
             words += [name, "discs"]
-    with mock.patch("gbmpp.specimen.cached_pack_box", _no_genesis):
+    with mock.patch("gbmpp.genesis.specimen.cached_pack_box", _no_genesis):
         with pytest.raises(ValueError) as err:
             gbmpp.make_specimen(rock, **kw)
     assert any(w in str(err.value) for w in words), f"{err.value} names none of {words}"
@@ -1022,10 +1294,15 @@ def bad_files() -> Any:
 
 
 SPECIMEN_COMMANDS = ("ucs", "brazilian", "biaxial", "specimen")
-NUMBERS = (["0.05", "0.1", "1", "1e400", "99999999999999999999999"],  # parse (1e400: inf)
-           ["-1", "0", "nan", "-inf", "abc", "", "0x10", "1,2"])  # refused by argparse
+NUMBERS = (
+    ["0.05", "0.1", "1", "1e400", "99999999999999999999999"],  # parse (1e400: inf)
+    ["-1", "0", "nan", "-inf", "abc", "", "0x10", "1,2"],
+)  # refused by argparse
 OPTION_VALUES = {  # flag: (values argparse takes, values it refuses)
-    "--width": NUMBERS, "--height": NUMBERS, "--diameter": NUMBERS, "--strain-rate": NUMBERS,
+    "--width": NUMBERS,
+    "--height": NUMBERS,
+    "--diameter": NUMBERS,
+    "--strain-rate": NUMBERS,
     "--stop": (["0.8", "1", "0.1"], ["1.5", *NUMBERS[1]]),
     "--confinement": (["10e6", "1"], NUMBERS[1]),
     "--seed": (["1", "0", "99999999999999999999999"], ["-1", "x", "1.5", ""]),
@@ -1038,8 +1315,15 @@ JUNK_TOKENS = ["--frobnicate", "-z", "foo", "--", "--=", "-", "--width=", "ucs",
 
 
 def _bad_rock_values(files: Path) -> list[str]:
-    return ["no-such-rock", str(files / "missing.toml"), str(files / "malformed.toml"),
-            str(files / "binary.toml"), str(files / "typo.toml"), str(files), ""]
+    return [
+        "no-such-rock",
+        str(files / "missing.toml"),
+        str(files / "malformed.toml"),
+        str(files / "binary.toml"),
+        str(files / "typo.toml"),
+        str(files),
+        "",
+    ]
 
 
 def _options_of(command: str | None) -> list[str]:
@@ -1073,19 +1357,43 @@ def argvs(draw: st.DrawFn, files: Path) -> list[str]:
             pool = bad if bad and not clean and draw(st.integers(0, 3)) == 3 else good
             argv += [flag, draw(st.sampled_from(pool))]
         if not clean and draw(st.integers(0, 5)) == 5:
-            argv.append(draw(st.one_of(st.sampled_from(JUNK_TOKENS),
-                                       st.text(max_size=4).filter(_not_an_option))))
+            argv.append(
+                draw(
+                    st.one_of(
+                        st.sampled_from(JUNK_TOKENS), st.text(max_size=4).filter(_not_an_option)
+                    )
+                )
+            )
     # the poison, last so it wins: each makes the command fail before any long job
     if command in SPECIMEN_COMMANDS:
         size = "--diameter" if command == "brazilian" else "--width"
-        exit_1 = [["--rock", draw(st.sampled_from(_bad_rock_values(files)))], [size, "1e-9"],
-                  [size, "inf"], ["--threads", "99999999999999999999"]]
-        exit_2 = [[size, "-1"], ["--seed", "x"], ["--frobnicate"], ["--stop", "2"],
-                  ["--vtk-strains", "1"]]
+        exit_1 = [
+            ["--rock", draw(st.sampled_from(_bad_rock_values(files)))],
+            [size, "1e-9"],
+            [size, "inf"],
+            ["--threads", "99999999999999999999"],
+        ]
+        exit_2 = [
+            [size, "-1"],
+            ["--seed", "x"],
+            ["--frobnicate"],
+            ["--stop", "2"],
+            ["--vtk-strains", "1"],
+        ]
         argv += draw(st.sampled_from(exit_1 if clean else exit_1 + exit_2))
     elif command == "report":
-        argv += [draw(st.sampled_from([str(files / "nowhere"), str(files / "damaged"),
-                                       str(files / "partial"), str(files / "columns")]))]
+        argv += [
+            draw(
+                st.sampled_from(
+                    [
+                        str(files / "nowhere"),
+                        str(files / "damaged"),
+                        str(files / "partial"),
+                        str(files / "columns"),
+                    ]
+                )
+            )
+        ]
         argv += [] if clean else draw(st.sampled_from([[], ["extra"]]))
     elif command == "demo":
         argv += draw(st.sampled_from([["extra"], ["--rock", "x"], ["--quiet"]]))
@@ -1102,8 +1410,10 @@ def _not_an_option(text: str) -> bool:
 def test_cli_random_arguments(data: st.DataObject, bad_files: Path, capsys: Any) -> None:
     argv = data.draw(argvs(bad_files))
     capsys.readouterr()  # the fixture spans all examples: start clean
-    with mock.patch("gbmpp.specimen.cached_pack_box", _no_genesis), \
-            mock.patch("gbmpp.demo.main", _no_genesis):
+    with (
+        mock.patch("gbmpp.genesis.specimen.cached_pack_box", _no_genesis),
+        mock.patch("gbmpp.cli.demo.main", _no_genesis),
+    ):
         try:
             code = cli.main(argv)
         except SystemExit as stop:
@@ -1179,10 +1489,14 @@ def test_regression_zero_automatic_timestep() -> None:
     assert sim.time > 0
 
 
-@pytest.mark.parametrize("make", [
-    lambda: gbmpp.ParallelBond(pb_ten="x", pb_coh=1.0, pb_kn=1.0, pb_ks=1.0),
-    lambda: gbmpp.ParallelBond(pb_ten=1.0, pb_coh=1.0, pb_kn=1.0, pb_ks=1.0, pb_mcf="x"),
-    lambda: gbmpp.SmoothJoint(sj_kn="x", sj_ks=1.0)])
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: gbmpp.ParallelBond(pb_ten="x", pb_coh=1.0, pb_kn=1.0, pb_ks=1.0),
+        lambda: gbmpp.ParallelBond(pb_ten=1.0, pb_coh=1.0, pb_kn=1.0, pb_ks=1.0, pb_mcf="x"),
+        lambda: gbmpp.SmoothJoint(sj_kn="x", sj_ks=1.0),
+    ],
+)
 def test_regression_string_link_fields(make: Callable[[], Any]) -> None:
     with pytest.raises(ValueError, match=r"pb_ten|pb_mcf|sj_kn"):
         make()
@@ -1204,5 +1518,4 @@ def test_regression_nan_in_a_normal_is_refused() -> None:
     # max(|x|, NaN) is |x|: the normal's scale once hid a NaN y component
     sim = _two_disc_sim()
     with pytest.raises(ValueError, match="normal"):
-        sim.add_smooth_joints([0], [1], gbmpp.SmoothJoint(sj_kn=1.0, sj_ks=1.0),
-                              [1.0, math.nan])
+        sim.add_smooth_joints([0], [1], gbmpp.SmoothJoint(sj_kn=1.0, sj_ks=1.0), [1.0, math.nan])

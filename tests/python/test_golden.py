@@ -78,8 +78,9 @@ def test_smooth_joint_in_slip(update):
     theta = np.radians(30.0)
     normal = np.array([np.cos(theta), np.sin(theta)])
     free = gbmpp.SmoothJoint(sj_kn=2e13, sj_ks=1e13, sj_fric=0.4, sj_da=10.0, bonded=False)
-    bonded = gbmpp.SmoothJoint(sj_kn=2e13, sj_ks=1e13, sj_fric=0.4, sj_ten=5e6, sj_coh=50e6,
-                               sj_fa=30.0)
+    bonded = gbmpp.SmoothJoint(
+        sj_kn=2e13, sj_ks=1e13, sj_fric=0.4, sj_ten=5e6, sj_coh=50e6, sj_fa=30.0
+    )
     sim.add_smooth_joints([0], [1], free, normal)
     sim.add_smooth_joints([2], [3], bonded, -normal)
     sim.fix([0, 1, 2, 3])
@@ -120,8 +121,13 @@ def test_servo_wall_on_a_packing(update):
 
 
 def _make_golden_specimen() -> gbmpp.Specimen:
-    return gbmpp.make_specimen(small_rock(), width=GENESIS["width"], height=GENESIS["height"],
-                               seed=GENESIS["seed"], threads=1)
+    return gbmpp.make_specimen(
+        small_rock(),
+        width=GENESIS["width"],
+        height=GENESIS["height"],
+        seed=GENESIS["seed"],
+        threads=1,
+    )
 
 
 def _numpy_dispatch() -> list[str]:
@@ -137,8 +143,10 @@ def test_gbm_specimen_under_ucs(update, tmp_path):
     if update:
         GOLDEN_DIR.mkdir(parents=True, exist_ok=True)
         gbmpp.save_specimen(_make_golden_specimen(), SPECIMEN)
-        (GOLDEN_DIR / "gbm_specimen_machine.json").write_text(json.dumps({
-            "numpy": np.__version__, "numpy_dispatch": _numpy_dispatch()}, indent=1) + "\n")
+        (GOLDEN_DIR / "gbm_specimen_machine.json").write_text(
+            json.dumps({"numpy": np.__version__, "numpy_dispatch": _numpy_dispatch()}, indent=1)
+            + "\n"
+        )
     spec = gbmpp.load_specimen(SPECIMEN, threads=1)
     assert 200 <= spec.n_particles <= 800
     control = gbmpp.Control(stop_after_chunks=15)
@@ -158,15 +166,27 @@ def test_gbm_genesis_matches_the_stored_specimen():
     them; across such machines see the README's reproducibility note)."""
     machine = json.loads((GOLDEN_DIR / "gbm_specimen_machine.json").read_text())
     if machine["numpy_dispatch"] != _numpy_dispatch() or machine["numpy"] != np.__version__:
-        pytest.skip(f"written with numpy {machine['numpy']} on {machine['numpy_dispatch']}, "
-                    f"this is numpy {np.__version__} on {_numpy_dispatch()}")
+        pytest.skip(
+            f"written with numpy {machine['numpy']} on {machine['numpy_dispatch']}, "
+            f"this is numpy {np.__version__} on {_numpy_dispatch()}"
+        )
     stored = gbmpp.load_specimen(SPECIMEN, threads=1)
     fresh = _make_golden_specimen()
     assert fresh.n_particles == stored.n_particles
     assert (fresh.n_bonds, fresh.n_joints) == (stored.n_bonds, stored.n_joints)
     assert fresh.heterogeneity == stored.heterogeneity
     a, b = record(fresh.sim), record(stored.sim)
-    for key in ("tags", "positions", "rotations", "bonds/tag_lo", "bonds/tag_hi",
-                "joints/tag_lo", "joints/tag_hi", "joints/nx", "joints/ny", "joints/area"):
+    for key in (
+        "tags",
+        "positions",
+        "rotations",
+        "bonds/tag_lo",
+        "bonds/tag_hi",
+        "joints/tag_lo",
+        "joints/tag_hi",
+        "joints/nx",
+        "joints/ny",
+        "joints/area",
+    ):
         np.testing.assert_array_equal(a[key], b[key], err_msg=key)
     np.testing.assert_array_equal(fresh.particle_grain, stored.particle_grain)

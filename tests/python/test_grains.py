@@ -8,8 +8,8 @@ import pytest
 from matplotlib.path import Path
 
 from gbmpp import rocks
-from gbmpp.geometry import Outline, clip_convex, containing_polygon, polygon_area
-from gbmpp.grains import build_grains
+from gbmpp.genesis.geometry import Outline, clip_convex, containing_polygon, polygon_area
+from gbmpp.genesis.grains import build_grains
 
 OUTLINE = Outline.rectangle(0.05, 0.10)
 
@@ -55,8 +55,11 @@ def test_shared_edges_belong_to_both_polygons(grains):
                 # the midpoint lies on the polygon's boundary: distance to it ~ 0
                 edges = np.stack([poly, np.roll(poly, -1, axis=0)], axis=1)
                 a, b = edges[:, 0], edges[:, 1]
-                t = np.clip(np.einsum("ij,ij->i", mid - a, b - a)
-                            / np.einsum("ij,ij->i", b - a, b - a), 0, 1)
+                t = np.clip(
+                    np.einsum("ij,ij->i", mid - a, b - a) / np.einsum("ij,ij->i", b - a, b - a),
+                    0,
+                    1,
+                )
                 dist = np.linalg.norm(a + t[:, None] * (b - a) - mid, axis=1).min()
                 assert dist < 1e-12
 

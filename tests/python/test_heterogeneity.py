@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gbmpp import rocks
-from gbmpp.heterogeneity import (
+from gbmpp.rocks.heterogeneity import (
     design_heterogeneity,
     grain_size_level,
     heterogeneity,
@@ -57,8 +57,12 @@ def test_law_of_total_variance_against_sampling():
     d = np.array([m.grain_size.mean for m in rock.minerals])
     p = (phi / d**2) / np.sum(phi / d**2)
     counts = rng.multinomial(400_000, p)
-    sample = np.concatenate([rng.uniform(m.grain_size.d_min, m.grain_size.d_max, c)
-                             for m, c in zip(rock.minerals, counts, strict=True)])
+    sample = np.concatenate(
+        [
+            rng.uniform(m.grain_size.d_min, m.grain_size.d_max, c)
+            for m, c in zip(rock.minerals, counts, strict=True)
+        ]
+    )
     # 400,000 grains: the sampling error of the CV is ~0.1 %
     assert sample.std() / sample.mean() == pytest.approx(h["H"], rel=0.01)
     assert sample.mean() == pytest.approx(h["mean_grain_size_m"], rel=0.01)
@@ -86,18 +90,22 @@ def test_grain_size_levels_hold_the_rock_mean():
     # contrast 1 keeps the base rock's mean ratios; spread 0 is one size per mineral
     same = grain_size_level(rock, 1.0, 0.0)
     assert [m.grain_size.mean for m in same.minerals] == pytest.approx(base, rel=1e-12)
-    assert design_heterogeneity(grain_size_level(rock, 0.0, 0.0))["H"] == pytest.approx(0.0,
-                                                                                     abs=1e-12)
+    assert design_heterogeneity(grain_size_level(rock, 0.0, 0.0))["H"] == pytest.approx(
+        0.0, abs=1e-12
+    )
 
 
-@pytest.mark.parametrize(("c", "h", "mean", "match"), [
-    (-1.0, 0.2, None, r"contrast = -1.0 is not allowed"),
-    (1.0, 1.0, None, r"spread = 1.0 is not allowed"),
-    (float("nan"), 0.2, None, r"contrast = nan is not allowed"),
-    (1.0, 0.2, -1e-3, r"mean = -0.001 is not allowed"),
-    # grains of 0.5 mm hold no 0.27–0.45 mm disc: the rock refuses them
-    (1.0, 0.2, 0.5e-3, r"grain size of quartz .* is not allowed"),
-])
+@pytest.mark.parametrize(
+    ("c", "h", "mean", "match"),
+    [
+        (-1.0, 0.2, None, r"contrast = -1.0 is not allowed"),
+        (1.0, 1.0, None, r"spread = 1.0 is not allowed"),
+        (float("nan"), 0.2, None, r"contrast = nan is not allowed"),
+        (1.0, 0.2, -1e-3, r"mean = -0.001 is not allowed"),
+        # grains of 0.5 mm hold no 0.27–0.45 mm disc: the rock refuses them
+        (1.0, 0.2, 0.5e-3, r"grain size of quartz .* is not allowed"),
+    ],
+)
 def test_grain_size_level_bad_input(c, h, mean, match):
     with pytest.raises(ValueError, match=match):
         grain_size_level(rocks.ldb_granite(), c, h, mean)

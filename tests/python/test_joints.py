@@ -152,8 +152,9 @@ def test_bonded_joint_breaks_in_shear_at_coulomb_strength(sigma):
     assert j["state"][0] == 2
     c = sim.cracks()
     assert c["family"][0] == 1 and c["mode"][0] == 2
-    assert c["energy"][0] == pytest.approx(0.5 * fs**2 / (KS * A) - 0.5 * (mu * fn) ** 2 / (KS * A),
-                                           rel=2e-3)
+    assert c["energy"][0] == pytest.approx(
+        0.5 * fs**2 / (KS * A) - 0.5 * (mu * fn) ** 2 / (KS * A), rel=2e-3
+    )
     # after the break the shear force is on the Coulomb limit μ·F_n (zero without compression)
     assert abs(j["fs"][0]) == pytest.approx(mu * j["fn"][0], rel=1e-9, abs=1e-9)
 
@@ -242,19 +243,26 @@ def test_bad_joint_input_is_refused_and_nothing_half_installed():
     with pytest.raises(ValueError, match="shape"):
         sim.add_smooth_joints([0, 1], [1, 2], good, [[1.0, 0.0]])
     assert len(sim.joints()["tag_a"]) == 0
-    for field, value in (("sj_kn", -1.0), ("sj_ten", float("nan")), ("sj_rmul", 0.0),
-                         ("sj_da", 95.0), ("sj_fric", -0.1)):
+    for field, value in (
+        ("sj_kn", -1.0),
+        ("sj_ten", float("nan")),
+        ("sj_rmul", 0.0),
+        ("sj_da", 95.0),
+        ("sj_fric", -0.1),
+    ):
         with pytest.raises(ValueError, match=field):
             gbmpp.SmoothJoint(**({"sj_kn": KN, "sj_ks": KS} | {field: value}))
     # a pair is either inside a grain (bond) or across a boundary (joint), never both
-    sim.add_parallel_bonds([1], [2], gbmpp.ParallelBond(pb_kn=1e12, pb_ks=1e12, pb_ten=1e6,
-                                                        pb_coh=1e6))
+    sim.add_parallel_bonds(
+        [1], [2], gbmpp.ParallelBond(pb_kn=1e12, pb_ks=1e12, pb_ten=1e6, pb_coh=1e6)
+    )
     with pytest.raises(ValueError, match="parallel bond"):
         sim.add_smooth_joints([2], [1], good, (1.0, 0.0))
     sim.add_smooth_joints([0], [1], good, (1.0, 0.0))
     with pytest.raises(ValueError, match="smooth joint"):
-        sim.add_parallel_bonds([1], [0], gbmpp.ParallelBond(pb_kn=1e12, pb_ks=1e12, pb_ten=1e6,
-                                                            pb_coh=1e6))
+        sim.add_parallel_bonds(
+            [1], [0], gbmpp.ParallelBond(pb_kn=1e12, pb_ks=1e12, pb_ten=1e6, pb_coh=1e6)
+        )
 
 
 def two_grain_block(nx=12, ny=12):
@@ -269,11 +277,13 @@ def two_grain_block(nx=12, ny=12):
     grain = (gx.ravel() >= nx // 2).astype(int)
     a, b = (np.asarray(x) for x in sim._core.pairs_within_gap(1e-9))
     inside = grain[a] == grain[b]
-    sim.add_parallel_bonds(a[inside], b[inside],
-                           gbmpp.ParallelBond(pb_kn=1e12, pb_ks=4e11, pb_ten=50e6, pb_coh=100e6))
+    sim.add_parallel_bonds(
+        a[inside], b[inside], gbmpp.ParallelBond(pb_kn=1e12, pb_ks=4e11, pb_ten=50e6, pb_coh=100e6)
+    )
     tilt = np.radians(20.0)
-    joint = gbmpp.SmoothJoint(sj_kn=KN, sj_ks=KS, sj_fric=0.4, sj_da=5.0, sj_ten=2e6,
-                              sj_coh=4e6, sj_fa=30.0)
+    joint = gbmpp.SmoothJoint(
+        sj_kn=KN, sj_ks=KS, sj_fric=0.4, sj_da=5.0, sj_ten=2e6, sj_coh=4e6, sj_fa=30.0
+    )
     sim.add_smooth_joints(a[~inside], b[~inside], joint, (np.cos(tilt), np.sin(tilt)))
     left = np.flatnonzero(pos[:, 0] == 0.0)
     right = np.flatnonzero(pos[:, 0] == pos[:, 0].max())

@@ -73,12 +73,14 @@ def strained_lattice(kind: str, ks_over_kn: float):
     ks = ks_over_kn * KN
     a, b = (np.asarray(v) for v in sim._core.pairs_within_gap(2e-4 * R))
     if kind == "bond":
-        sim.add_parallel_bonds(a, b, gbmpp.ParallelBond(pb_kn=KN, pb_ks=ks, pb_ten=1e12,
-                                                        pb_coh=1e12))
+        sim.add_parallel_bonds(
+            a, b, gbmpp.ParallelBond(pb_kn=KN, pb_ks=ks, pb_ten=1e12, pb_coh=1e12)
+        )
     else:  # smooth joints whose normals are the centre lines: the same springs, no moment
         normals = x0[b] - x0[a]
-        sim.add_smooth_joints(a, b, gbmpp.SmoothJoint(sj_kn=KN, sj_ks=ks, sj_ten=1e12,
-                                                      sj_coh=1e12), normals)
+        sim.add_smooth_joints(
+            a, b, gbmpp.SmoothJoint(sj_kn=KN, sj_ks=ks, sj_ten=1e12, sj_coh=1e12), normals
+        )
     # 29·30 links along the rows, 2·30 − 1 between each of the 29 pairs of adjacent rows
     assert len(a) == 29 * 30 + 29 * 59
     lo, hi = x0.min(axis=0), x0.max(axis=0)
@@ -88,7 +90,8 @@ def strained_lattice(kind: str, ks_over_kn: float):
     ramp = 2000
     rate = STRAIN / (ramp * sim.timestep)
     sim.velocities[edge] = np.column_stack(
-        [np.zeros(len(edge)), rate * (x0[edge, 1] - x0[:, 1].mean())])
+        [np.zeros(len(edge)), rate * (x0[edge, 1] - x0[:, 1].mean())]
+    )
     sim.run(ramp)
     sim.velocities[edge] = 0.0
     sim.run(6000)

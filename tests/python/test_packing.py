@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gbmpp.packing import pack_box, uniform_radii
+from gbmpp.genesis.packing import pack_box, uniform_radii
 
 W, H = 0.015, 0.03  # m: ~700 discs of 0.3–0.5 mm
 R_MIN, R_MAX = 0.3e-3, 0.5e-3
@@ -16,8 +16,17 @@ SIGMA0 = 0.1e6
 def pack(seed=1, threads=None):
     rng = np.random.default_rng(seed)
     radii = uniform_radii(W * H, 0.16, R_MIN, R_MAX, rng)
-    return pack_box(W, H, radii, seed=seed, emod=62e9, kratio=2.5, density=2650.0,
-                    isotropic_stress=SIGMA0, threads=threads)
+    return pack_box(
+        W,
+        H,
+        radii,
+        seed=seed,
+        emod=62e9,
+        kratio=2.5,
+        density=2650.0,
+        isotropic_stress=SIGMA0,
+        threads=threads,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -53,7 +62,7 @@ def test_packing_is_deterministic_for_any_thread_count(packing):
 
 
 def test_wedge_is_tangent_to_discs_and_walls():
-    from gbmpp.packing import _wedge_all
+    from gbmpp.genesis.packing import _wedge_all
 
     # three unit discs at the corners of an equilateral triangle of side 2: the inscribed disc
     # has radius 2/√3 − 1 (closed form)
@@ -65,7 +74,8 @@ def test_wedge_is_tangent_to_discs_and_walls():
     # the wall sits at (1.5, ρ) with 1.5² + (1 − ρ)² = (1 + ρ)², i.e. ρ = 9/16
     c = np.array([[[0.0, 1.0], [3.0, 1.0], [1.5, 0.0]]])
     nrm = np.array([[[0.0, 0.0], [0.0, 0.0], [0.0, 1.0]]])
-    p, rho, ok = _wedge_all(c, np.array([[1.0, 1.0, 0.0]]), np.array([[1.4, 0.4]]),
-                            np.array([0.4]), nrm)
+    p, rho, ok = _wedge_all(
+        c, np.array([[1.0, 1.0, 0.0]]), np.array([[1.4, 0.4]]), np.array([0.4]), nrm
+    )
     assert ok[0] and rho[0] == pytest.approx(9 / 16, rel=1e-12)
     np.testing.assert_allclose(p[0], [1.5, 9 / 16], rtol=1e-12)

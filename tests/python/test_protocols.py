@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from conftest import small_rock
 
+from gbmpp.genesis.specimen import make_specimen
 from gbmpp.protocols import biaxial, brazilian, ucs
-from gbmpp.specimen import make_specimen
 
 SIGMA3 = 10e6
 
@@ -26,7 +26,8 @@ def test_brazilian_strength_is_2p_over_pi_d_t(disc_result):
     assert s["stop"] == "post_peak" and s["tensile_strength_pa"] > 0
     # BTS = 2P/(πDt) with P the peak mean platen force
     assert s["tensile_strength_pa"] == pytest.approx(
-        2 * s["peak_force_n"] / (np.pi * 0.03 * 1.0), rel=1e-12)
+        2 * s["peak_force_n"] / (np.pi * 0.03 * 1.0), rel=1e-12
+    )
     # the split: the first peak followed by a 5 % drop, after the first crack
     split = s["thresholds"]["peak_index"]
     assert s["tensile_strength_pa"] == h["axial_stress"][split] <= s["max_stress_pa"]
@@ -62,8 +63,15 @@ def test_biaxial_servo_holds_the_confinement(biaxial_result):
     assert h["axial_stress"][0] == pytest.approx(SIGMA3, rel=0.01)
     assert h["lateral_stress"][0] == pytest.approx(SIGMA3, rel=0.01)
     assert s["stop"] == "post_peak" and s["peak_stress_pa"] > 2 * SIGMA3
-    for key in ("confinement_pa", "youngs_modulus_pa", "poisson_ratio", "crack_initiation_pa",
-                "crack_damage_pa", "heterogeneity_index", "mean_grain_size_m"):
+    for key in (
+        "confinement_pa",
+        "youngs_modulus_pa",
+        "poisson_ratio",
+        "crack_initiation_pa",
+        "crack_damage_pa",
+        "heterogeneity_index",
+        "mean_grain_size_m",
+    ):
         assert key in s
 
 
@@ -72,14 +80,40 @@ def test_cli_brazilian(tmp_path, capsys):
 
     rock = tmp_path / "small.toml"
     small_rock().save(rock)
-    code = cli.main(["brazilian", "--rock", str(rock), "--diameter", "0.03", "--seed", "5",
-                     "--strain-rate", "0.5", "--out", str(tmp_path / "b"), "--quiet"])
+    code = cli.main(
+        [
+            "brazilian",
+            "--rock",
+            str(rock),
+            "--diameter",
+            "0.03",
+            "--seed",
+            "5",
+            "--strain-rate",
+            "0.5",
+            "--out",
+            str(tmp_path / "b"),
+            "--quiet",
+        ]
+    )
     assert code == 0 and "BTS" in capsys.readouterr().out
     assert (tmp_path / "b" / "report.png").exists()
     keys = set(json.loads((tmp_path / "b" / "summary.json").read_text()))
-    assert {"test", "rock", "seed", "n_particles", "n_grains", "heterogeneity_index",
-            "mean_grain_size_m", "tensile_strength_pa", "cracks", "thresholds", "steps",
-            "wall_time_s", "gbmpp_version"} <= keys
+    assert {
+        "test",
+        "rock",
+        "seed",
+        "n_particles",
+        "n_grains",
+        "heterogeneity_index",
+        "mean_grain_size_m",
+        "tensile_strength_pa",
+        "cracks",
+        "thresholds",
+        "steps",
+        "wall_time_s",
+        "gbmpp_version",
+    } <= keys
     with pytest.raises(SystemExit) as stop:
         cli.main(["biaxial", "--quiet"])  # --confinement is required
     assert stop.value.code == 2

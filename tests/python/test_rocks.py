@@ -16,8 +16,16 @@ def test_ldb_preset_is_valid_and_sourced():
     assert [m.name for m in rock.minerals] == ["quartz", "k-feldspar", "plagioclase", "biotite"]
     assert [m.fraction for m in rock.minerals] == [0.31, 0.27, 0.38, 0.04]
     assert sum(m.fraction for m in rock.minerals) == pytest.approx(1.0, abs=1e-12)
-    for key in ("fractions", "grain_size", "density", "radius", "contact", "bond", "joint",
-                "calibration"):
+    for key in (
+        "fractions",
+        "grain_size",
+        "density",
+        "radius",
+        "contact",
+        "bond",
+        "joint",
+        "calibration",
+    ):
         assert rock.notes[key]  # every number says where it came from
     assert "assumed" in rock.notes["grain_size"]
     assert "calibrated" in rock.notes["bond"] and "calibrated" in rock.notes["joint"]
@@ -61,17 +69,25 @@ def replace_mineral(rock: Rock, k: int, **kw) -> Rock:
         (lambda r: dataclasses.replace(r, radius_min=-1e-3), r"radius_min = -0.001 .*> 0"),
         (lambda r: dataclasses.replace(r, porosity=0.05), r"porosity = 0.05 .*0.1 to 0.4"),
         (lambda r: dataclasses.replace(r, radius_ratio=0.5), r"radius_ratio = 0.5"),
-        (lambda r: replace_mineral(r, 3, grain_size=GrainSize(0.5e-3, 0.6e-3)),
-         r"grain size of biotite .*one disc diameter"),
+        (
+            lambda r: replace_mineral(r, 3, grain_size=GrainSize(0.5e-3, 0.6e-3)),
+            r"grain size of biotite .*one disc diameter",
+        ),
         (lambda r: replace_mineral(r, 1, density=0.0), r"density of k-feldspar = 0.0"),
         (lambda r: replace_mineral(r, 1, name="quartz"), r"mineral names must be unique"),
         (lambda r: dataclasses.replace(r, minerals=()), r"minerals is empty"),
-        (lambda r: dataclasses.replace(r, microcrack_fraction=1.0),
-         r"microcrack_fraction = 1.0 is not allowed: it must lie in \[0, 1\)"),
-        (lambda r: dataclasses.replace(r, microcrack_fraction=-0.1),
-         r"microcrack_fraction = -0.1 is not allowed"),
-        (lambda r: dataclasses.replace(r, microcrack_fraction="some"),
-         r"microcrack_fraction = 'some' is not allowed"),
+        (
+            lambda r: dataclasses.replace(r, microcrack_fraction=1.0),
+            r"microcrack_fraction = 1.0 is not allowed: it must lie in \[0, 1\)",
+        ),
+        (
+            lambda r: dataclasses.replace(r, microcrack_fraction=-0.1),
+            r"microcrack_fraction = -0.1 is not allowed",
+        ),
+        (
+            lambda r: dataclasses.replace(r, microcrack_fraction="some"),
+            r"microcrack_fraction = 'some' is not allowed",
+        ),
     ],
 )
 def test_bad_rock_is_refused_with_the_field(change, match):

@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 from conftest import small_rock
 
-from gbmpp.geometry import containing_polygon
-from gbmpp.specimen import BOND_GAP, joint_normals, make_specimen, microcracked
+from gbmpp.genesis.geometry import containing_polygon
+from gbmpp.genesis.specimen import BOND_GAP, joint_normals, make_specimen, microcracked
+from gbmpp.viz import plot_specimen
 
 
 @pytest.fixture(scope="module")
@@ -104,7 +105,7 @@ def test_specimen_is_relaxed_and_finite(spec):
 
 
 def test_picture(spec, tmp_path):
-    path = spec.picture(tmp_path / "specimen.png", dpi=100)
+    path = plot_specimen(spec, tmp_path / "specimen.png", dpi=100)
     data = path.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
 
@@ -157,8 +158,9 @@ def test_microcracked_boundaries_are_whole_grain_pairs():
 
 
 def test_microcracked_specimen_keeps_its_geometry(rock, spec):
-    cracked = make_specimen(dataclasses.replace(rock, microcrack_fraction=0.4), width=0.025,
-                            height=0.05, seed=3)
+    cracked = make_specimen(
+        dataclasses.replace(rock, microcrack_fraction=0.4), width=0.025, height=0.05, seed=3
+    )
     j0, j1 = spec.sim.joints(), cracked.sim.joints()
     # the same packing, grains and joint list: only the joints' starting states differ
     np.testing.assert_array_equal(cracked.packing.positions, spec.packing.positions)
@@ -166,8 +168,9 @@ def test_microcracked_specimen_keeps_its_geometry(rock, spec):
     np.testing.assert_array_equal(j1["nx"], j0["nx"])
     state = np.asarray(j1["state"])
     assert np.all(np.asarray(j0["state"]) == 3)
-    assert cracked.n_microcracked_joints == np.sum(state == 0) == cracked.n_joints - np.sum(
-        state == 3)
+    assert (
+        cracked.n_microcracked_joints == np.sum(state == 0) == cracked.n_joints - np.sum(state == 3)
+    )
     # about 40 % of the ~hundreds of grain pairs: a loose bound, the pairs differ in length
     assert 0.2 < cracked.n_microcracked_joints / cracked.n_joints < 0.6
     assert cracked.summary()["n_microcracked_joints"] == cracked.n_microcracked_joints

@@ -33,8 +33,14 @@ def _install_bonds(sim: gbmpp.Simulation, emod: float, contrast: float = 1.0) ->
             sim.add_parallel_bonds(a[mask], b[mask], bond)
 
 
-def _bonded_lattice(nx: int = 7, ny: int = 7, contrast: float = 1.0, seed: int = 0,
-                    v: float = 1e-3, bonds: bool = True) -> gbmpp.Simulation:
+def _bonded_lattice(
+    nx: int = 7,
+    ny: int = 7,
+    contrast: float = 1.0,
+    seed: int = 0,
+    v: float = 1e-3,
+    bonds: bool = True,
+) -> gbmpp.Simulation:
     """Undamped triangular lattice of discs of radius 0.45 × pitch, every neighbour bonded
     (so no linear contact ever closes: a smooth, conservative spring network), random
     velocities and spins of scale v. With contrast ≠ 1 the upper half of the rows is a second

@@ -17,10 +17,11 @@ from conftest import small_rock
 from gbmpp import make_specimen
 from gbmpp.analysis import analyse_compression
 from gbmpp.cli import main
-from gbmpp.packing_cache import cached_packing
+from gbmpp.genesis.cache import cached_packing
 from gbmpp.rocks import GrainSize
-from gbmpp.study import fit_line, load_sweep, sweep_from_dict
-from gbmpp.sweep import HISTORY, Task, read_histories, run_dask, run_local, run_task
+from gbmpp.studies.study import fit_line, load_sweep, sweep_from_dict
+from gbmpp.studies.sweep import Task, run_dask, run_local, run_task
+from gbmpp.studies.tables import HISTORY, read_histories
 
 SIZE = {"width": 0.012, "height": 0.024}  # ~270 discs of the tiny rock: a UCS in ~2 s
 FAST = {"strain_rate": 4.0}
@@ -30,9 +31,13 @@ def tiny_rock():
     """The small rock with 0.4 mm discs in grains of 1.4–2.8 mm: a specimen of 12 × 24 mm."""
     sizes = [(1.4e-3, 2.2e-3), (1.8e-3, 2.8e-3), (1.6e-3, 2.5e-3), (1.4e-3, 1.8e-3)]
     rock = small_rock()
-    return dataclasses.replace(rock, minerals=tuple(
-        dataclasses.replace(m, grain_size=GrainSize(*s))
-        for m, s in zip(rock.minerals, sizes, strict=True)))
+    return dataclasses.replace(
+        rock,
+        minerals=tuple(
+            dataclasses.replace(m, grain_size=GrainSize(*s))
+            for m, s in zip(rock.minerals, sizes, strict=True)
+        ),
+    )
 
 
 def _tasks() -> list[Task]:
@@ -46,9 +51,15 @@ def _same(a: dict, b: dict) -> bool:
     """The same row values and, bit for bit, the same history."""
     keys = set(a) - {"wall_time_s", "error", HISTORY}
     ha, hb = a.get(HISTORY, {}), b.get(HISTORY, {})
-    return keys == set(b) - {"wall_time_s", "error", HISTORY} and all(
-        a[k] == b[k] or (isinstance(a[k], float) and math.isnan(a[k]) and math.isnan(b[k]))
-        for k in keys) and set(ha) == set(hb) and all(np.array_equal(ha[k], hb[k]) for k in ha)
+    return (
+        keys == set(b) - {"wall_time_s", "error", HISTORY}
+        and all(
+            a[k] == b[k] or (isinstance(a[k], float) and math.isnan(a[k]) and math.isnan(b[k]))
+            for k in keys
+        )
+        and set(ha) == set(hb)
+        and all(np.array_equal(ha[k], hb[k]) for k in ha)
+    )
 
 
 @pytest.fixture(scope="module")
@@ -64,8 +75,9 @@ def test_local_pool_keeps_every_task_in_order(local_rows):
     assert "strain_rate" in rows[1]["error"] and "after 2 tries" in rows[1]["error"]
     for r in (rows[0], rows[2]):
         assert r["peak_stress_pa"] > 0 and r["case"] == "a"
-        assert r["cracks_at_peak_intragrain"] + r["cracks_at_peak_grain_boundary"] <= r[
-            "cracks_total"]
+        assert (
+            r["cracks_at_peak_intragrain"] + r["cracks_at_peak_grain_boundary"] <= r["cracks_total"]
+        )
         # a bond or a joint breaks once: each family's cracks are bounded by its contacts
         assert 0 < r["cracks_intragrain"] <= r["n_bonds"]
         assert r["cracks_grain_boundary"] <= r["n_joints"] and r["n_joints"] > 0
@@ -92,8 +104,9 @@ def crash_once(task: Task, cache: str | None, threads: int) -> dict:
 
 def test_a_dead_worker_is_retried_in_a_new_pool(tmp_path, monkeypatch, local_rows):
     monkeypatch.setenv(_CRASH_MARK, str(tmp_path / "mark"))
-    rows = run_local(_tasks()[:1], workers=1, retries=1, runner=crash_once,
-                     packing_cache=local_rows[1])
+    rows = run_local(
+        _tasks()[:1], workers=1, retries=1, runner=crash_once, packing_cache=local_rows[1]
+    )
     assert (tmp_path / "mark").exists() and rows[0]["status"] == "ok"
     assert _same(rows[0], local_rows[0][0])
     (tmp_path / "mark").unlink()
@@ -103,11 +116,17 @@ def test_a_dead_worker_is_retried_in_a_new_pool(tmp_path, monkeypatch, local_row
 
 def test_dask_cluster_gives_the_same_table(local_rows):
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster:
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
         seen = []
-        rows = run_dask(_tasks(), cluster.scheduler_address, retries=1,
-                        packing_cache=local_rows[1], on_done=lambda k, r: seen.append(k))
+        rows = run_dask(
+            _tasks(),
+            cluster.scheduler_address,
+            retries=1,
+            packing_cache=local_rows[1],
+            on_done=lambda k, r: seen.append(k),
+        )
     assert sorted(seen) == [0, 1, 2]
     assert [r["status"] for r in rows] == ["ok", "failed", "ok"]
     assert "strain_rate" in rows[1]["error"]
@@ -130,8 +149,10 @@ def test_packing_cache_gives_the_same_specimen(tmp_path):
     files[0].write_bytes(b"not a packing")
     p = cached_packing(tmp_path, files[0].stem.removeprefix("packing-"), lambda: plain.packing)
     assert p is plain.packing
-    assert np.array_equal(cached_packing(tmp_path, files[0].stem.removeprefix("packing-"),
-                                         lambda: None).positions, plain.packing.positions)
+    assert np.array_equal(
+        cached_packing(tmp_path, files[0].stem.removeprefix("packing-"), lambda: None).positions,
+        plain.packing.positions,
+    )
 
 
 def test_fit_line_closed_form():
@@ -143,17 +164,20 @@ def test_fit_line_closed_form():
     assert math.isnan(fit_line([1.0, 1.0, 1.0], [1.0, 2.0, 3.0])["slope"])
 
 
-@pytest.mark.parametrize(("data", "match"), [
-    ({"seeds": [1, 1]}, r"seeds = \[1, 1\] repeats"),
-    ({"seeds": [-1]}, r"seeds = \[-1\] is not allowed"),
-    ({"tests": ["triaxial"]}, r"tests = \['triaxial'\] is not allowed"),
-    ({"colour": 1}, r"unknown key\(s\) \['colour'\]"),
-    ({"cases": [{"name": "a", "spread": 1.5}]}, r"cases\[0\]: spread = 1.5 is not allowed"),
-    ({"cases": [{"name": "a"}, {"name": "a"}]}, r"case names must be unique"),
-    ({"tests": ["biaxial"]}, r"needs \[biaxial\] confinement"),
-    ({"specimen": {"width": -1}}, r"specimen.width = -1 is not allowed"),
-    ({"rock": "granite"}, r"unknown rock 'granite'"),
-])
+@pytest.mark.parametrize(
+    ("data", "match"),
+    [
+        ({"seeds": [1, 1]}, r"seeds = \[1, 1\] repeats"),
+        ({"seeds": [-1]}, r"seeds = \[-1\] is not allowed"),
+        ({"tests": ["triaxial"]}, r"tests = \['triaxial'\] is not allowed"),
+        ({"colour": 1}, r"unknown key\(s\) \['colour'\]"),
+        ({"cases": [{"name": "a", "spread": 1.5}]}, r"cases\[0\]: spread = 1.5 is not allowed"),
+        ({"cases": [{"name": "a"}, {"name": "a"}]}, r"case names must be unique"),
+        ({"tests": ["biaxial"]}, r"needs \[biaxial\] confinement"),
+        ({"specimen": {"width": -1}}, r"specimen.width = -1 is not allowed"),
+        ({"rock": "granite"}, r"unknown rock 'granite'"),
+    ],
+)
 def test_bad_sweep_files(data, match):
     with pytest.raises(ValueError, match=match):
         sweep_from_dict(data, "s.toml")
@@ -164,12 +188,15 @@ def test_cli_sweep_writes_the_table(tmp_path, capsys):
     (tmp_path / "s.toml").write_text(
         'rock = "rock.toml"\nseeds = [1]\n[specimen]\nwidth = 0.012\nheight = 0.024\n'
         '[ucs]\nstrain_rate = 4.0\n[[cases]]\nname = "equal"\ncontrast = 0.0\nspread = 0.2\n'
-        '[[cases]]\nname = "base"\ncontrast = 1.0\nspread = 0.2\n')
+        '[[cases]]\nname = "base"\ncontrast = 1.0\nspread = 0.2\n'
+    )
     spec = load_sweep(tmp_path / "s.toml")
     assert [c.name for c in spec.cases] == ["equal", "base"]
     out = tmp_path / "out"
-    assert main(["sweep", str(tmp_path / "s.toml"), "--out", str(out), "--workers", "2",
-                 "--quiet"]) == 0
+    assert (
+        main(["sweep", str(tmp_path / "s.toml"), "--out", str(out), "--workers", "2", "--quiet"])
+        == 0
+    )
     table = (out / "table.csv").read_text().splitlines()
     assert len(table) == 3 and table[0].startswith("name,test,seed,case")
     summary = json.loads((out / "summary.json").read_text())
@@ -184,8 +211,9 @@ def test_cli_sweep_writes_the_table(tmp_path, capsys):
     assert sorted(histories) == sorted(r["name"] for r in rows)
     for r in rows:
         h = histories[r["name"]]
-        t = analyse_compression(h["axial_strain"], h["lateral_strain"], h["axial_stress"],
-                                h["cracks"])
+        t = analyse_compression(
+            h["axial_strain"], h["lateral_strain"], h["axial_stress"], h["cracks"]
+        )
         assert t.peak_stress == float(r["peak_stress_pa"]) == np.max(h["axial_stress"])
         assert t.cd_volumetric == float(r["cd_pa"])
         assert t.cd_axisymmetric == float(r["cd_axisymmetric_pa"])
@@ -202,8 +230,15 @@ def test_example_files_read_and_rise_in_h():
     h = [c.labels["H_design"] for c in study.cases]
     assert h == sorted(h) and study.cases[0].labels["contrast"] == 0.0  # equal means first
     assert len(load_sweep(examples / "ldb-validation.toml").tasks()) == 10
-    from gbmpp.calibration import load_spec
+    from gbmpp.studies.targets import load_spec
 
     spec = load_spec(examples / "ldb-targets.toml")
-    assert set(spec.targets) | set(spec.report) == {"ucs", "E", "nu", "bts", "ucs_bts",
-                                                    "ci_ratio", "cd_ratio"}
+    assert set(spec.targets) | set(spec.report) == {
+        "ucs",
+        "E",
+        "nu",
+        "bts",
+        "ucs_bts",
+        "ci_ratio",
+        "cd_ratio",
+    }

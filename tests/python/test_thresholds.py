@@ -25,7 +25,7 @@ def synthetic(n=2001):
     el = np.concatenate([el, el[-1] - np.linspace(0, 1e-3, 50)[1:]])
     s = np.concatenate([up, down])
     cracks = np.where(s >= CI, 1000.0 * ((s - CI) / (PEAK - CI)) ** 2, 0.0)
-    cracks[up.size:] = 1000 + np.arange(1, 50)
+    cracks[up.size :] = 1000 + np.arange(1, 50)
     return ea, el, s, np.floor(cracks), c
 
 
@@ -46,8 +46,9 @@ def test_thresholds_on_a_synthetic_curve():
     # LSR's chord to a σcd D is parallel to the curve at σci + (D − σci)²/(2D): its own bias.
     # The lab's chord ends at the lab's σcd (the reversal of ε_a + 2ε_l, next test), the 2D
     # variant at the area strain's reversal
-    assert t.ci_lsr == pytest.approx(CI + (t.cd_axisymmetric - CI) ** 2
-                                     / (2 * t.cd_axisymmetric), abs=2 * step)
+    assert t.ci_lsr == pytest.approx(
+        CI + (t.cd_axisymmetric - CI) ** 2 / (2 * t.cd_axisymmetric), abs=2 * step
+    )
     assert t.ci_lsr_area == pytest.approx(CI + (CD - CI) ** 2 / (2 * CD), abs=2 * step)
     assert CI < t.ci_lsr < t.ci_lsr_area
 
@@ -96,6 +97,13 @@ def test_biaxial_curve_uses_the_deviator():
     base = analyse_compression(ea, el, s, cracks)
     conf = analyse_compression(ea, el, s + sigma3, cracks, confinement=sigma3)
     assert conf.E == pytest.approx(base.E, rel=1e-9) and conf.nu == pytest.approx(base.nu)
-    for key in ("ci_crack_onset", "ci_crack_fraction", "ci_lsr", "cd_volumetric", "ci_cvs",
-                "cd_axisymmetric", "ci_lsr_area"):
+    for key in (
+        "ci_crack_onset",
+        "ci_crack_fraction",
+        "ci_lsr",
+        "cd_volumetric",
+        "ci_cvs",
+        "cd_axisymmetric",
+        "ci_lsr_area",
+    ):
         assert getattr(conf, key) == pytest.approx(getattr(base, key) + sigma3, rel=1e-9), key

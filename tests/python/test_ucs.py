@@ -10,16 +10,32 @@ import pytest
 from conftest import small_rock
 
 from gbmpp import cli
+from gbmpp.genesis.specimen import make_specimen
+from gbmpp.io.results import TestResult
 from gbmpp.protocols import ucs
 from gbmpp.protocols.platens import HISTORY_KEYS
-from gbmpp.results import TestResult
-from gbmpp.specimen import make_specimen
 
-SUMMARY_KEYS = {"test", "rock", "seed", "n_particles", "n_grains", "n_bonds", "n_joints",
-                "heterogeneity_index", "mean_grain_size_m", "peak_stress_pa",
-                "youngs_modulus_pa", "poisson_ratio",
-                "crack_initiation_pa", "crack_damage_pa", "cracks", "thresholds", "steps",
-                "wall_time_s", "gbmpp_version"}
+SUMMARY_KEYS = {
+    "test",
+    "rock",
+    "seed",
+    "n_particles",
+    "n_grains",
+    "n_bonds",
+    "n_joints",
+    "heterogeneity_index",
+    "mean_grain_size_m",
+    "peak_stress_pa",
+    "youngs_modulus_pa",
+    "poisson_ratio",
+    "crack_initiation_pa",
+    "crack_damage_pa",
+    "cracks",
+    "thresholds",
+    "steps",
+    "wall_time_s",
+    "gbmpp_version",
+}
 
 
 @pytest.fixture(scope="module")
@@ -44,8 +60,12 @@ def test_ucs_history_and_summary(result):
     assert h["axial_stress"][-1] < 0.8 * s["peak_stress_pa"]
     np.testing.assert_allclose(h["volumetric_strain"], h["axial_strain"] + h["lateral_strain"])
     # cracks by family and mode add up, and match the crack log
-    parts = h["cracks_pb_tension"] + h["cracks_pb_shear"] + h["cracks_sj_tension"] + h[
-        "cracks_sj_shear"]
+    parts = (
+        h["cracks_pb_tension"]
+        + h["cracks_pb_shear"]
+        + h["cracks_sj_tension"]
+        + h["cracks_sj_shear"]
+    )
     np.testing.assert_array_equal(parts, h["cracks"])
     c = s["cracks"]
     assert c["total"] == len(result.cracks["step"]) == h["cracks"][-1]
@@ -67,8 +87,9 @@ def test_files_round_trip(result, tmp_path):
     s = json.loads((tmp_path / "summary.json").read_text())
     assert SUMMARY_KEYS <= set(s)
     back = TestResult.load(tmp_path)
-    np.testing.assert_allclose(back.history["axial_stress"], result.history["axial_stress"],
-                               rtol=1e-9)
+    np.testing.assert_allclose(
+        back.history["axial_stress"], result.history["axial_stress"], rtol=1e-9
+    )
     assert (tmp_path / "report.png").read_bytes()[:4] == b"\x89PNG"
     # results.h5 through the engine's HDF5 writer, read back exactly
     h5 = TestResult.read_h5(tmp_path / "results.h5")
@@ -109,8 +130,24 @@ def test_cli_ucs_writes_every_file(tmp_path, capsys):
     rock = tmp_path / "small.toml"
     small_rock().save(rock)
     out = tmp_path / "run"
-    code = cli.main(["ucs", "--rock", str(rock), "--width", "0.02", "--height", "0.04",
-                     "--seed", "2", "--strain-rate", "2", "--out", str(out), "--quiet"])
+    code = cli.main(
+        [
+            "ucs",
+            "--rock",
+            str(rock),
+            "--width",
+            "0.02",
+            "--height",
+            "0.04",
+            "--seed",
+            "2",
+            "--strain-rate",
+            "2",
+            "--out",
+            str(out),
+            "--quiet",
+        ]
+    )
     assert code == 0
     for name in ("summary.json", "results.h5", "history.csv", "cracks.csv", "report.png"):
         assert (out / name).stat().st_size > 0, name

@@ -11,8 +11,9 @@ import pytest
 from test_sweep import tiny_rock
 
 from gbmpp import rocks
-from gbmpp.calibration import calibrate, measure, spec_from_dict, tasks_for
-from gbmpp.sweep import run_local
+from gbmpp.studies.calibration import calibrate, measure, tasks_for
+from gbmpp.studies.sweep import run_local
+from gbmpp.studies.targets import spec_from_dict
 
 pytestmark = pytest.mark.validation
 
@@ -22,21 +23,32 @@ pytestmark = pytest.mark.validation
 # docs/validation.md (UCS 12.4 MPa, E 1.0 GPa, ν 0.150, σci/σc 0.088, σcd/σc 0.046, BTS
 # 1.13 MPa, UCS/BTS 3.5). ν's allowance is wide because one seed in five bursts inside the
 # 50 % window (0.568 against 0.205-0.333).
-MET = [("ucs", 178e6, 222e6, 2 * 12.4e6 / math.sqrt(2)),
-       ("E", 63e9, 75e9, 2 * 1.0e9 / math.sqrt(2)),
-       ("nu", 0.20, 0.32, 2 * 0.150 / math.sqrt(2)),
-       ("ci_ratio", 0.39, 0.47, 2 * 0.088 / math.sqrt(2)),
-       ("cd_ratio", 0.70, 0.80, 2 * 0.046 / math.sqrt(2)),
-       ("bts", 8.0e6, 10.6e6, 2 * 1.13e6 / math.sqrt(2)),
-       ("ucs_bts", 15.0, math.inf, 2 * 3.5 / math.sqrt(2))]
+MET = [
+    ("ucs", 178e6, 222e6, 2 * 12.4e6 / math.sqrt(2)),
+    ("E", 63e9, 75e9, 2 * 1.0e9 / math.sqrt(2)),
+    ("nu", 0.20, 0.32, 2 * 0.150 / math.sqrt(2)),
+    ("ci_ratio", 0.39, 0.47, 2 * 0.088 / math.sqrt(2)),
+    ("cd_ratio", 0.70, 0.80, 2 * 0.046 / math.sqrt(2)),
+    ("bts", 8.0e6, 10.6e6, 2 * 1.13e6 / math.sqrt(2)),
+    ("ucs_bts", 15.0, math.inf, 2 * 3.5 / math.sqrt(2)),
+]
 
 
 @pytest.fixture(scope="module")
 def ldb_two_seeds(tmp_path_factory):
-    spec = spec_from_dict({"rock": "ldb-granite", "seeds": [1, 2], "ci_method": "ci_lsr",
-                           "targets": {"ucs": {"value": 200e6, "tolerance": 22e6}}}, "v")
-    rows = run_local(tasks_for(spec, rocks.ldb_granite(), "validation"),
-                     packing_cache=tmp_path_factory.mktemp("packings"))
+    spec = spec_from_dict(
+        {
+            "rock": "ldb-granite",
+            "seeds": [1, 2],
+            "ci_method": "ci_lsr",
+            "targets": {"ucs": {"value": 200e6, "tolerance": 22e6}},
+        },
+        "v",
+    )
+    rows = run_local(
+        tasks_for(spec, rocks.ldb_granite(), "validation"),
+        packing_cache=tmp_path_factory.mktemp("packings"),
+    )
     assert all(r["status"] == "ok" for r in rows), [r["error"] for r in rows]
     return measure(rows, "ci_lsr")
 
@@ -56,22 +68,41 @@ def test_calibrate_recovers_a_perturbed_start(tmp_path):
     E and ν of such small specimens scatter by ±50 % between seeds, too much to be targets.)"""
     size = {"width": 0.012, "height": 0.024, "diameter": 0.02}  # every mineral has a grain
     preset = rocks.ldb_granite()
-    rock = dataclasses.replace(tiny_rock(), joint=preset.joint, minerals=tuple(
-        dataclasses.replace(m, bond=p.bond)
-        for m, p in zip(tiny_rock().minerals, preset.minerals, strict=True)))
-    probe = spec_from_dict({"rock": rock.to_dict(), "seeds": [1, 2], "specimen": size,
-                            "ucs": {"strain_rate": 4.0},
-                            "targets": {"ucs": {"value": 1.0, "tolerance": 0.5}}}, "probe")
+    rock = dataclasses.replace(
+        tiny_rock(),
+        joint=preset.joint,
+        minerals=tuple(
+            dataclasses.replace(m, bond=p.bond)
+            for m, p in zip(tiny_rock().minerals, preset.minerals, strict=True)
+        ),
+    )
+    probe = spec_from_dict(
+        {
+            "rock": rock.to_dict(),
+            "seeds": [1, 2],
+            "specimen": size,
+            "ucs": {"strain_rate": 4.0},
+            "targets": {"ucs": {"value": 1.0, "tolerance": 0.5}},
+        },
+        "probe",
+    )
     cache = tmp_path / "packings"
     truth_rows = run_local(tasks_for(probe, rock, "truth"), packing_cache=cache)
     assert all(r["status"] == "ok" for r in truth_rows), [r["error"] for r in truth_rows]
     truth = measure(truth_rows, "ci_lsr")
-    spec = spec_from_dict({"rock": rock.to_dict(), "seeds": [1, 2], "specimen": size,
-                           "ucs": {"strain_rate": 4.0}, "max_rounds": 5,
-                           "knobs": ["strength"], "start": {"strength": 0.6},
-                           "targets": {"ucs": {"value": truth["ucs"],
-                                               "tolerance": 0.05 * truth["ucs"]}}},
-                          "perturbed")
+    spec = spec_from_dict(
+        {
+            "rock": rock.to_dict(),
+            "seeds": [1, 2],
+            "specimen": size,
+            "ucs": {"strain_rate": 4.0},
+            "max_rounds": 5,
+            "knobs": ["strength"],
+            "start": {"strength": 0.6},
+            "targets": {"ucs": {"value": truth["ucs"], "tolerance": 0.05 * truth["ucs"]}},
+        },
+        "perturbed",
+    )
     res = calibrate(spec, tmp_path / "out", packing_cache=cache, quiet=True)
     first = res["rounds"][0]
     assert first["measured"]["ucs"] < 0.8 * truth["ucs"]  # a real perturbation

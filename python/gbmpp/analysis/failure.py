@@ -27,8 +27,9 @@ def first_failure(stress: np.ndarray, cracks: np.ndarray, drop: float = DEFAULT_
     s = np.asarray(stress, dtype=float)
     c = np.asarray(cracks, dtype=float)
     if s.ndim != 1 or c.shape != s.shape or len(s) == 0:
-        raise ValueError(f"stress {s.shape} and cracks {c.shape} must be 1-D, non-empty and "
-                         "equally long")
+        raise ValueError(
+            f"stress {s.shape} and cracks {c.shape} must be 1-D, non-empty and equally long"
+        )
     if not (np.all(np.isfinite(s)) and np.all(np.isfinite(c))):
         raise ValueError("stress and cracks must be finite: a NaN or inf is a failed run")
     if not (isinstance(drop, int | float) and 0.0 < drop < 1.0):

@@ -63,8 +63,9 @@ class Thresholds:
         return {k: float(v) for k, v in asdict(self).items()}
 
 
-def _window(stress: np.ndarray, peak: int, at: float, half_width: float, minimum: int = 3
-            ) -> np.ndarray:
+def _window(
+    stress: np.ndarray, peak: int, at: float, half_width: float, minimum: int = 3
+) -> np.ndarray:
     """Indices before peak with stress within (at ± half_width)·peak; widened to the nearest
     `minimum` points when the sampling is coarse."""
     pre = stress[: peak + 1]
@@ -106,8 +107,10 @@ def _history(name: str, values: object) -> np.ndarray:
         raise ValueError(f"{name} must be 1-D (one value per sample), got shape {arr.shape}")
     bad = np.flatnonzero(~np.isfinite(arr))
     if len(bad):
-        raise ValueError(f"{name}[{bad[0]}] = {arr[bad[0]]} is not allowed: history values must "
-                         f"be finite ({len(bad)} of {len(arr)} are not)")
+        raise ValueError(
+            f"{name}[{bad[0]}] = {arr[bad[0]]} is not allowed: history values must "
+            f"be finite ({len(bad)} of {len(arr)} are not)"
+        )
     return arr
 
 
@@ -124,8 +127,10 @@ def _real(value: object) -> float:
 def _parameter(name: str, value: float, lo: float, hi: float, hi_open: bool) -> float:
     x = _real(value)
     if not (np.isfinite(x) and lo < x and (x < hi if hi_open else x <= hi)):
-        raise ValueError(f"{name} = {value!r} is not allowed: it must lie in ({lo:g}, {hi:g}"
-                         f"{')' if hi_open else ']'}")
+        raise ValueError(
+            f"{name} = {value!r} is not allowed: it must lie in ({lo:g}, {hi:g}"
+            f"{')' if hi_open else ']'}"
+        )
     return x
 
 
@@ -134,10 +139,16 @@ def _first_crossing(values: np.ndarray, level: float) -> int | None:
     return int(hit[0]) if len(hit) else None
 
 
-def analyse_compression(axial_strain: np.ndarray, lateral_strain: np.ndarray,
-                        axial_stress: np.ndarray, cracks: np.ndarray, *,
-                        confinement: float = 0.0, crack_fraction: float = 0.01,
-                        cvs_fraction: float = 0.02) -> Thresholds:
+def analyse_compression(
+    axial_strain: np.ndarray,
+    lateral_strain: np.ndarray,
+    axial_stress: np.ndarray,
+    cracks: np.ndarray,
+    *,
+    confinement: float = 0.0,
+    crack_fraction: float = 0.01,
+    cvs_fraction: float = 0.02,
+) -> Thresholds:
     """Thresholds of a uniaxial (confinement 0) or biaxial compression history; arrays (n,) in
     order of loading. σ1 is `axial_stress`; the deviator σ1 − σ3 is used for E and ν."""
     ea = _history("axial_strain", axial_strain)
@@ -146,12 +157,15 @@ def analyse_compression(axial_strain: np.ndarray, lateral_strain: np.ndarray,
     nc = _history("cracks", cracks)
     n = len(s1)
     if not (len(ea) == len(el) == len(nc) == n) or n < 5:
-        raise ValueError(f"history arrays must have one equal length >= 5, got {len(ea)}, "
-                         f"{len(el)}, {n}, {len(nc)}")
+        raise ValueError(
+            f"history arrays must have one equal length >= 5, got {len(ea)}, "
+            f"{len(el)}, {n}, {len(nc)}"
+        )
     sigma3 = _real(confinement)
     if not (np.isfinite(sigma3) and sigma3 >= 0):
-        raise ValueError(f"confinement = {confinement!r} is not allowed: it must be a finite "
-                         "stress >= 0 Pa")
+        raise ValueError(
+            f"confinement = {confinement!r} is not allowed: it must be a finite stress >= 0 Pa"
+        )
     crack_fraction = _parameter("crack_fraction", crack_fraction, 0.0, 1.0, hi_open=False)
     cvs_fraction = _parameter("cvs_fraction", cvs_fraction, 0.0, 1.0, hi_open=True)
     # huge (unphysical) magnitudes may overflow below: such values come out NaN, without warnings
@@ -159,14 +173,23 @@ def analyse_compression(axial_strain: np.ndarray, lateral_strain: np.ndarray,
         return _analyse(ea, el, s1, nc, sigma3, crack_fraction, cvs_fraction)
 
 
-def _analyse(ea: np.ndarray, el: np.ndarray, s1: np.ndarray, nc: np.ndarray, confinement: float,
-             crack_fraction: float, cvs_fraction: float) -> Thresholds:
+def _analyse(
+    ea: np.ndarray,
+    el: np.ndarray,
+    s1: np.ndarray,
+    nc: np.ndarray,
+    confinement: float,
+    crack_fraction: float,
+    cvs_fraction: float,
+) -> Thresholds:
     dev = s1 - confinement
     peak = int(np.argmax(s1))
     if not dev[peak] > 0:
-        raise ValueError(f"axial_stress peaks at {s1[peak] + 0.0:.6g} Pa (index {peak}), not "
-                         f"above the confinement {confinement:.6g} Pa: the history holds no "
-                         "loading")
+        raise ValueError(
+            f"axial_stress peaks at {s1[peak] + 0.0:.6g} Pa (index {peak}), not "
+            f"above the confinement {confinement:.6g} Pa: the history holds no "
+            "loading"
+        )
     sel = _window(dev, peak, 0.5, 0.05)
     e_mod = _slope(ea[sel], dev[sel])
     nu = -_slope(ea[sel], el[sel])
@@ -207,8 +230,9 @@ def _analyse(ea: np.ndarray, el: np.ndarray, s1: np.ndarray, nc: np.ndarray, con
         if np.all(np.isfinite(depart)) and np.max(depart) > floor:
             out = np.flatnonzero(depart > cvs_fraction * np.max(depart))
             ci_cvs = float(s1[out[0]])
-    return Thresholds(float(s1[peak]), peak, e_mod, nu, ci_onset, ci_frac, ci_lsr, ci_cvs, cd,
-                      cd_axi, ci_lsr_area)
+    return Thresholds(
+        float(s1[peak]), peak, e_mod, nu, ci_onset, ci_frac, ci_lsr, ci_cvs, cd, cd_axi, ci_lsr_area
+    )
 
 
 def _lsr(el: np.ndarray, dev: np.ndarray, s1: np.ndarray, cd_i: int, floor: float) -> float:

@@ -4,23 +4,26 @@ servo, every step in the engine), consolidation, then axial loading by the plate
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
 from gbmpp.analysis import analyse_compression
-from gbmpp.protocols.checks import (
+from gbmpp.analysis.quasi_static import imbalance, spread
+from gbmpp.genesis import Specimen
+from gbmpp.io.results import TestResult
+from gbmpp.protocols.common import (
+    Protocol,
     base_summary,
     cracks_since,
-    imbalance,
     loading_params,
-    quasi_static,
-    spread,
+    quasi_static_notes,
     validate,
 )
-from gbmpp.protocols.platens import Loading, drive
-from gbmpp.protocols.state import Control, TestState
-from gbmpp.results import TestResult
-from gbmpp.specimen import Specimen
+from gbmpp.protocols.control import Control
+from gbmpp.protocols.loading import drive
+from gbmpp.protocols.platens import Loading
+from gbmpp.protocols.state import TestState
 
 CONFINEMENT_TOLERANCE = 0.01  # σ3 held within 1 % while loading
 CONSOLIDATION_CHUNKS = 400  # at most this many chunks to reach σ1 = σ3 = confinement
@@ -34,21 +37,40 @@ def _side_walls(spec: Specimen) -> tuple[int, int]:
     return left, right
 
 
-def biaxial(spec: Specimen, confinement: float, *, strain_rate: float = 1.0,
-            stop_fraction: float = 0.8, max_strain: float = 0.03, chunk: int = 200,
-            ramp_steps: int = 2000, servo_gain: float = 0.5, progress: bool = False,
-            snapshots: Sequence[float] = (), control: Control | None = None) -> TestResult:
+def biaxial(
+    spec: Specimen,
+    confinement: float,
+    *,
+    strain_rate: float = 1.0,
+    stop_fraction: float = 0.8,
+    max_strain: float = 0.03,
+    chunk: int = 200,
+    ramp_steps: int = 2000,
+    servo_gain: float = 0.5,
+    progress: bool = False,
+    snapshots: Sequence[float] = (),
+    control: Control | None = None,
+) -> TestResult:
     """Consolidate a rectangular specimen to σ3 = `confinement` (Pa) on all sides, then load it
     axially while the side walls keep σ3. Strains count from the end of consolidation.
     `control` (optional) checkpoints the running test and honours stop requests."""
-    state = start_biaxial(spec, confinement, strain_rate=strain_rate,
-                          stop_fraction=stop_fraction, max_strain=max_strain, chunk=chunk,
-                          ramp_steps=ramp_steps, servo_gain=servo_gain, snapshots=snapshots)
+    state = start_biaxial(
+        spec,
+        confinement,
+        strain_rate=strain_rate,
+        stop_fraction=stop_fraction,
+        max_strain=max_strain,
+        chunk=chunk,
+        ramp_steps=ramp_steps,
+        servo_gain=servo_gain,
+        snapshots=snapshots,
+    )
     return advance_biaxial(state, control=control, progress=progress)
 
 
-def start_biaxial(spec: Specimen, confinement: float, *, servo_gain: float = 0.5,
-                  **params: object) -> TestState:
+def start_biaxial(
+    spec: Specimen, confinement: float, *, servo_gain: float = 0.5, **params: Any
+) -> TestState:
     """Validate the arguments and put the four walls on the specimen."""
     if spec.outline.kind != "rectangle":
         raise ValueError(f"a biaxial test needs a rectangular specimen, got {spec.outline.kind!r}")
@@ -66,12 +88,11 @@ def start_biaxial(spec: Specimen, confinement: float, *, servo_gain: float = 0.5
 def _servo_sides(state: TestState, ld: Loading) -> float:
     """Side-wall targets for the current height; returns the σ3 they measure now."""
     sim, p = ld.sim, state.params
-    left, right = ld.side_walls
-    thickness = sim._core.thickness
+    left, right = ld.sides()
+    thickness = sim.thickness
     height = ld.gap()
     for w in (left, right):
-        sim.servo_wall(w, p["confinement"] * height * thickness, p["servo_vmax"],
-                       p["servo_gain"])
+        sim.servo_wall(w, p["confinement"] * height * thickness, p["servo_vmax"], p["servo_gain"])
     f = sim.wall_forces()
     return 0.5 * (abs(f[left, 0]) + abs(f[right, 0])) / (height * thickness)
 
@@ -80,8 +101,8 @@ def _consolidate(state: TestState, control: Control | None) -> None:
     """The platens servo too, until σ1 and σ3 sit within 1 % of the confinement."""
     load, p = state.load, state.params
     sim = load.sim
-    left, right = load.side_walls
-    thickness = sim._core.thickness
+    left, right = load.sides()
+    thickness = sim.thickness
     confinement = p["confinement"]
     while state.stage_data["chunk"] < CONSOLIDATION_CHUNKS:
         if control is not None:
@@ -105,40 +126,59 @@ def _consolidate(state: TestState, control: Control | None) -> None:
     state.stage = "loading"
 
 
-def advance_biaxial(state: TestState, *, control: Control | None = None,
-                    progress: bool = False) -> TestResult:
+def advance_biaxial(
+    state: TestState, *, control: Control | None = None, progress: bool = False
+) -> TestResult:
     """Consolidate (if not done yet) and load from wherever `state` is to the end."""
     if state.stage == "consolidation":
         _consolidate(state, control)
-    reason = drive(state, progress=progress,
-                   label=f"biaxial σ3 = {state.params['confinement'] / 1e6:g} MPa",
-                   before_chunk=lambda ld: _servo_sides(state, ld), control=control)
+    reason = drive(
+        state,
+        progress=progress,
+        label=f"biaxial σ3 = {state.params['confinement'] / 1e6:g} MPa",
+        before_chunk=lambda ld: _servo_sides(state, ld),
+        control=control,
+    )
     return finish_biaxial(state, reason)
 
 
 def finish_biaxial(state: TestState, reason: str) -> TestResult:
     spec, load = state.spec, state.load
     confinement = state.params["confinement"]
-    for w in load.side_walls:
+    for w in load.sides():
         spec.sim.stop_servo(w)
     h = load.arrays()
-    th = analyse_compression(h["axial_strain"], h["lateral_strain"], h["axial_stress"],
-                             h["cracks"], confinement=confinement)
-    notes = quasi_static(h, th.peak_index, spec)
+    th = analyse_compression(
+        h["axial_strain"],
+        h["lateral_strain"],
+        h["axial_stress"],
+        h["cracks"],
+        confinement=confinement,
+    )
+    notes = quasi_static_notes(h, th.peak_index, spec)
     # like the platen imbalance, single samples right after a crack event spike (measured 5 %
     # once, 0.2–0.3 % otherwise): the 95th percentile is judged, the maximum reported
-    err = np.abs(h["lateral_stress"][1: th.peak_index + 1] / confinement - 1)
+    err = np.abs(h["lateral_stress"][1 : th.peak_index + 1] / confinement - 1)
     held = spread(err)
     if held is not None and held["p95"] > CONFINEMENT_TOLERANCE:
-        notes.append(f"the side walls held σ3 only within {100 * held['p95']:.2f} % (95th "
-                     f"percentile) before peak (target {100 * CONFINEMENT_TOLERANCE:.0f} %)")
+        notes.append(
+            f"the side walls held σ3 only within {100 * held['p95']:.2f} % (95th "
+            f"percentile) before peak (target {100 * CONFINEMENT_TOLERANCE:.0f} %)"
+        )
     cracks = cracks_since(load)
     summary = base_summary(state, cracks, reason, notes) | {
         "confinement_pa": confinement,
-        "peak_stress_pa": th.peak_stress, "youngs_modulus_pa": th.E, "poisson_ratio": th.nu,
-        "crack_initiation_pa": th.ci_lsr, "crack_damage_pa": th.cd_axisymmetric,
-        "thresholds": th.as_dict(), "confinement_error_before_peak": held,
+        "peak_stress_pa": th.peak_stress,
+        "youngs_modulus_pa": th.E,
+        "poisson_ratio": th.nu,
+        "crack_initiation_pa": th.ci_lsr,
+        "crack_damage_pa": th.cd_axisymmetric,
+        "thresholds": th.as_dict(),
+        "confinement_error_before_peak": held,
         "platen_imbalance_before_peak": imbalance(h, th.peak_index),
         "specimen": {"width_m": load.width0, "height_m": load.height0},
     }
     return TestResult(summary, h, cracks, spec, notes, load.snapshots)
+
+
+PROTOCOL: Protocol = Protocol("biaxial", "rectangle", biaxial, advance_biaxial, finish_biaxial)

@@ -1,5 +1,5 @@
-"""Platen loading shared by the compression protocols: two rigid frictionless platens driven
-at a strain rate (ramped), the engine stepping in chunks, one history sample per chunk.
+"""Platens shared by the compression protocols: two rigid frictionless walls on the specimen's
+ends, the side gauges, and one history sample per chunk (gbmpp.protocols.loading drives them).
 
 Measurements (compression positive):
 - axial stress σ1 = ½(|F_top| + |F_bottom|)/(W₀·t), W₀ the initial specimen width;
@@ -13,23 +13,28 @@ Measurements (compression positive):
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
-from gbmpp._core import SimulationError
-from gbmpp.simulation import Simulation
-from gbmpp.vtk import snapshot
+from gbmpp.engine import Simulation
 
-MIN_SAMPLES = 20  # no post-peak stop before this many samples
-
-HISTORY_KEYS = ("step", "time", "axial_strain", "lateral_strain", "volumetric_strain",
-                "axial_stress", "lateral_stress", "platen_imbalance", "kinetic_energy",
-                "cracks", "cracks_pb_tension", "cracks_pb_shear", "cracks_sj_tension",
-                "cracks_sj_shear")
+HISTORY_KEYS = (
+    "step",
+    "time",
+    "axial_strain",
+    "lateral_strain",
+    "volumetric_strain",
+    "axial_stress",
+    "lateral_stress",
+    "platen_imbalance",
+    "kinetic_energy",
+    "cracks",
+    "cracks_pb_tension",
+    "cracks_pb_shear",
+    "cracks_sj_tension",
+    "cracks_sj_shear",
+)
 
 
 @dataclass
@@ -50,6 +55,12 @@ class Loading:
     crack_base: dict[str, int] = field(default_factory=dict)  # counts when loading began
     history: dict[str, list[float]] = field(default_factory=lambda: {k: [] for k in HISTORY_KEYS})
 
+    def sides(self) -> tuple[int, int]:
+        """The (left, right) side walls of a biaxial test (ValueError for a test without)."""
+        if self.side_walls is None:
+            raise ValueError("this test has no side walls (only a biaxial test has)")
+        return self.side_walls
+
     def gap(self) -> float:
         return self.sim.wall(self.top)["point"][1] - self.sim.wall(self.bottom)["point"][1]
 
@@ -57,7 +68,7 @@ class Loading:
         sim = self.sim
         f = sim.wall_forces()
         f_bot, f_top = abs(f[self.bottom, 1]), abs(f[self.top, 1])
-        thickness = sim._core.thickness
+        thickness = sim.thickness
         axial = 0.5 * (f_bot + f_top) / (self.width0 * thickness)
         if self.side_walls is not None:  # biaxial: the servo walls are the specimen's sides
             left, right = self.side_walls
@@ -67,20 +78,26 @@ class Loading:
             width = x[self.gauge_right].mean() - x[self.gauge_left].mean()
         gauge0 = self.gauge0
         row = {
-            "step": sim.step, "time": sim.time,
+            "step": sim.step,
+            "time": sim.time,
             "axial_strain": (self.height0 - self.gap()) / self.height0,
             "lateral_strain": -(width - gauge0) / gauge0,
-            "axial_stress": axial, "lateral_stress": lateral_stress,
+            "axial_stress": axial,
+            "lateral_stress": lateral_stress,
             "platen_imbalance": abs(f_top - f_bot) / max(0.5 * (f_top + f_bot), 1e-300),
-            "kinetic_energy": float(0.5 * np.sum(np.array(sim.masses)
-                                                 * np.sum(np.array(sim.velocities) ** 2, 1))),
+            "kinetic_energy": float(
+                0.5 * np.sum(np.array(sim.masses) * np.sum(np.array(sim.velocities) ** 2, 1))
+            ),
         }
         row["volumetric_strain"] = row["axial_strain"] + row["lateral_strain"]
         c = {k: v - self.crack_base.get(k, 0) for k, v in sim.crack_counts().items()}
-        row.update(cracks=c["total"], cracks_pb_tension=c["parallel_bond_tension"],
-                   cracks_pb_shear=c["parallel_bond_shear"],
-                   cracks_sj_tension=c["smooth_joint_tension"],
-                   cracks_sj_shear=c["smooth_joint_shear"])
+        row.update(
+            cracks=c["total"],
+            cracks_pb_tension=c["parallel_bond_tension"],
+            cracks_pb_shear=c["parallel_bond_shear"],
+            cracks_sj_tension=c["smooth_joint_tension"],
+            cracks_sj_shear=c["smooth_joint_shear"],
+        )
         for k in HISTORY_KEYS:
             self.history[k].append(float(row[k]))
         return row
@@ -105,7 +122,7 @@ class Loading:
         self.height0 = self.gap()
         if self.side_walls is not None:
             left, right = self.side_walls
-            self.gauge0 = (self.sim.wall(right)["point"][0] - self.sim.wall(left)["point"][0])
+            self.gauge0 = self.sim.wall(right)["point"][0] - self.sim.wall(left)["point"][0]
         self.start_step = self.sim.step
         self.crack_base = self.sim.crack_counts()  # cracks of the consolidation are not counted
         self.history = {k: [] for k in HISTORY_KEYS}
@@ -133,58 +150,3 @@ def side_gauges(sim: Simulation, band: float = 0.25) -> tuple[np.ndarray, np.nda
     left = np.flatnonzero(mid & (pos[:, 0] - r <= np.min(pos[:, 0] - r) + reach))
     right = np.flatnonzero(mid & (pos[:, 0] + r >= np.max(pos[:, 0] + r) - reach))
     return left, right
-
-
-def drive(state: Any, *, progress: bool, label: str,
-          before_chunk: Callable[[Loading], float] | None = None,
-          control: Any = None) -> str:
-    """Load `state` (a protocols.state.TestState; its params hold strain_rate, stop_fraction,
-    max_strain, chunk, ramp_steps, snapshots) until the stress falls below stop_fraction × peak
-    after the peak, or the axial strain reaches max_strain. Returns why it stopped.
-    `before_chunk` (optional) runs before every chunk and returns the lateral stress to record
-    (biaxial servo). A VTK snapshot is kept at the first sample past each snapshot strain, and
-    at the end. Everything the loop needs is read from the state, so a test resumed from a
-    checkpoint (`control` polls between chunks) continues exactly as it would have."""
-    load, p = state.load, state.params
-    chunk, ramp_steps = int(p["chunk"]), int(p["ramp_steps"])
-    stop_fraction, max_strain = float(p["stop_fraction"]), float(p["max_strain"])
-    pending = sorted(float(e) for e in p["snapshots"])[len(load.snapshots):]
-    sim = load.sim
-    speed = 0.5 * float(p["strain_rate"]) * load.height0  # each platen
-    # the first sample is the state before loading: not a peak
-    peak = max(load.history["axial_stress"][1:], default=0.0)
-    bar = tqdm(desc=label, unit="step", disable=not progress, leave=False, mininterval=1.0)
-    reason = "max_strain"
-    try:
-        while True:
-            if control is not None:
-                control.poll(state)
-            done = sim.step - load.start_step
-            ramp = min(1.0, (done + chunk) / ramp_steps) if ramp_steps > 0 else 1.0
-            sim.set_wall_velocity(load.bottom, (0.0, speed * ramp))
-            sim.set_wall_velocity(load.top, (0.0, -speed * ramp))
-            lateral = before_chunk(load) if before_chunk else 0.0
-            sim.run(chunk)
-            bar.update(chunk)
-            row = load.sample(lateral)
-            while pending and row["axial_strain"] >= pending[0]:
-                load.snapshots.append((row["axial_strain"], snapshot(sim)))
-                pending.pop(0)
-            s = row["axial_stress"]
-            peak = max(peak, s)
-            bar.set_postfix(stress_mpa=f"{s / 1e6:.1f}", strain=f"{row['axial_strain']:.2e}")
-            # after enough samples to analyse (a seating blip at the start is not a peak)
-            if len(load.history["step"]) >= MIN_SAMPLES and s < stop_fraction * peak:
-                reason = "post_peak"
-                break
-            if row["axial_strain"] >= max_strain:
-                break
-    except SimulationError as err:
-        err.state = state  # the caller can keep the partial results
-        raise
-    finally:
-        bar.close()
-        load.snapshots.append((load.history["axial_strain"][-1], snapshot(sim)))
-        sim.set_wall_velocity(load.bottom, (0.0, 0.0))
-        sim.set_wall_velocity(load.top, (0.0, 0.0))
-    return reason

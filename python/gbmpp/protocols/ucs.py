@@ -5,20 +5,24 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Sequence
+from typing import Any
 
 from gbmpp.analysis import analyse_compression
-from gbmpp.protocols.checks import (
+from gbmpp.analysis.quasi_static import imbalance
+from gbmpp.genesis import Specimen
+from gbmpp.io.results import TestResult
+from gbmpp.protocols.common import (
+    Protocol,
     apply_numerics,
     base_summary,
     cracks_since,
-    imbalance,
     loading_params,
-    quasi_static,
+    quasi_static_notes,
 )
-from gbmpp.protocols.platens import Loading, drive
-from gbmpp.protocols.state import Control, TestState
-from gbmpp.results import TestResult
-from gbmpp.specimen import Specimen
+from gbmpp.protocols.control import Control
+from gbmpp.protocols.loading import drive
+from gbmpp.protocols.platens import Loading
+from gbmpp.protocols.state import TestState
 
 # The fastest setting within 2 % of a converged reference (ε̇ = 0.25/s) on UCS and E for the
 # LdB specimen before calibration, from bench/bench_ucs_error.py (bench/RESULTS.md): UCS +0.05 %,
@@ -31,24 +35,41 @@ DEFAULT_SAFETY = 0.95  # × the (conservative) stability bound
 DEFAULT_DAMPING = 0.3  # local damping while loading
 
 
-def ucs(spec: Specimen, *, strain_rate: float = DEFAULT_STRAIN_RATE,
-        stop_fraction: float = 0.8, max_strain: float = 0.02, chunk: int = 200,
-        ramp_steps: int = 2000, safety: float | None = DEFAULT_SAFETY,
-        damping: float | None = DEFAULT_DAMPING, progress: bool = False,
-        snapshots: Sequence[float] = (), control: Control | None = None) -> TestResult:
+def ucs(
+    spec: Specimen,
+    *,
+    strain_rate: float = DEFAULT_STRAIN_RATE,
+    stop_fraction: float = 0.8,
+    max_strain: float = 0.02,
+    chunk: int = 200,
+    ramp_steps: int = 2000,
+    safety: float | None = DEFAULT_SAFETY,
+    damping: float | None = DEFAULT_DAMPING,
+    progress: bool = False,
+    snapshots: Sequence[float] = (),
+    control: Control | None = None,
+) -> TestResult:
     """Run a UCS test on `spec` (its simulation is loaded in place). strain_rate in 1/s (each
     platen moves at ½ε̇H₀); stop when σ1 falls below stop_fraction × peak after the peak, or at
     max_strain. safety and damping are set on the specimen for the test (None keeps the
     specimen's: PFC's 0.8 and 0.7). Returns the history, the crack log and the summary with
     every threshold. `control` (optional) checkpoints the running test and honours stop
     requests."""
-    state = start_ucs(spec, strain_rate=strain_rate, stop_fraction=stop_fraction,
-                      max_strain=max_strain, chunk=chunk, ramp_steps=ramp_steps,
-                      snapshots=snapshots, safety=safety, damping=damping)
+    state = start_ucs(
+        spec,
+        strain_rate=strain_rate,
+        stop_fraction=stop_fraction,
+        max_strain=max_strain,
+        chunk=chunk,
+        ramp_steps=ramp_steps,
+        snapshots=snapshots,
+        safety=safety,
+        damping=damping,
+    )
     return advance_ucs(state, control=control, progress=progress)
 
 
-def start_ucs(spec: Specimen, **params: object) -> TestState:
+def start_ucs(spec: Specimen, **params: Any) -> TestState:
     """Validate the arguments, put the platens on the specimen and take the first sample."""
     if spec.outline.kind != "rectangle":
         raise ValueError(f"a UCS test needs a rectangular specimen, got {spec.outline.kind!r}")
@@ -59,8 +80,9 @@ def start_ucs(spec: Specimen, **params: object) -> TestState:
     return TestState("ucs", p, spec, load)
 
 
-def advance_ucs(state: TestState, *, control: Control | None = None,
-                progress: bool = False) -> TestResult:
+def advance_ucs(
+    state: TestState, *, control: Control | None = None, progress: bool = False
+) -> TestResult:
     """Load from wherever `state` is to the end of the test."""
     reason = drive(state, progress=progress, label="UCS", control=control)
     return finish_ucs(state, reason)
@@ -69,19 +91,24 @@ def advance_ucs(state: TestState, *, control: Control | None = None,
 def finish_ucs(state: TestState, reason: str) -> TestResult:
     spec, load = state.spec, state.load
     h = load.arrays()
-    th = analyse_compression(h["axial_strain"], h["lateral_strain"], h["axial_stress"],
-                             h["cracks"])
-    notes = quasi_static(h, th.peak_index, spec)
+    th = analyse_compression(h["axial_strain"], h["lateral_strain"], h["axial_stress"], h["cracks"])
+    notes = quasi_static_notes(h, th.peak_index, spec)
     for n in notes:
         warnings.warn(n, stacklevel=3)
     cracks = cracks_since(load)
     summary = base_summary(state, cracks, reason, notes) | {
-        "peak_stress_pa": th.peak_stress, "youngs_modulus_pa": th.E, "poisson_ratio": th.nu,
-        "crack_initiation_pa": th.ci_lsr, "crack_damage_pa": th.cd_axisymmetric,
+        "peak_stress_pa": th.peak_stress,
+        "youngs_modulus_pa": th.E,
+        "poisson_ratio": th.nu,
+        "crack_initiation_pa": th.ci_lsr,
+        "crack_damage_pa": th.cd_axisymmetric,
         "thresholds": th.as_dict(),
         "platen_imbalance_before_peak": imbalance(h, th.peak_index),
         "specimen": {"width_m": load.width0, "height_m": load.height0},
         "interpretation": "2D (plane stress): E and ν are the specimen's in-plane moduli",
-        "numerics": {"timestep_safety": spec.sim._core.safety, "damping": spec.sim.damping},
+        "numerics": {"timestep_safety": spec.sim.safety, "damping": spec.sim.damping},
     }
     return TestResult(summary, h, cracks, spec, notes, load.snapshots)
+
+
+PROTOCOL: Protocol = Protocol("ucs", "rectangle", ucs, advance_ucs, finish_ucs)

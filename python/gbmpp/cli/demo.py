@@ -1,0 +1,83 @@
+"""``make demo``: the Lac du Bonnet granite UCS test with its report.
+
+Builds a 50 × 100 mm LdB specimen (about 20,000 discs, 1,300 grains; the calibrated preset),
+loads it between frictionless platens at the UCS defaults (2/s, timestep safety 0.95, damping
+0.3; halving the rate moved the first calibrated preset's UCS by 2.8 %) to 80 % post-peak, and
+writes out/demo/: the specimen picture, summary.json, results.h5, history.csv, cracks.csv,
+report.png and vtk/.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+import warnings
+from pathlib import Path
+
+from gbmpp import rocks
+from gbmpp.genesis import DEFAULT_HEIGHT, DEFAULT_WIDTH, make_specimen
+from gbmpp.protocols import ucs
+from gbmpp.viz import plot_specimen
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--width", type=float, default=DEFAULT_WIDTH)
+    ap.add_argument("--height", type=float, default=DEFAULT_HEIGHT)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--out", type=Path, default=Path("out/demo"))
+    args = ap.parse_args(argv)
+    t0 = time.perf_counter()
+    rock = rocks.ldb_granite()
+    spec = make_specimen(rock, width=args.width, height=args.height, seed=args.seed, progress=True)
+    t1 = time.perf_counter()
+    args.out.mkdir(parents=True, exist_ok=True)
+    plot_specimen(spec, args.out / "specimen.png")
+    print(
+        f"specimen: {spec.n_particles} discs, {spec.n_grains} grains, porosity "
+        f"{spec.packing.porosity:.3f}, H = {spec.heterogeneity_index:.3f}, "
+        f"d = {spec.mean_grain_size * 1e3:.2f} mm ({t1 - t0:.0f} s)"
+    )
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        res = ucs(spec, progress=True)
+    res.save(args.out)
+    t2 = time.perf_counter()
+    s, th = res.summary, res.summary["thresholds"]
+    print(f"UCS test ({s['steps']} steps, {t2 - t1:.0f} s):")
+    print(f"  peak stress        {s['peak_stress_pa'] / 1e6:8.1f} MPa")
+    print(f"  Young's modulus    {s['youngs_modulus_pa'] / 1e9:8.1f} GPa (tangent at 50 % of peak)")
+    print(f"  Poisson's ratio    {s['poisson_ratio']:8.3f}")
+    for key, name in (
+        ("ci_lsr", "lateral strain response, chord to the lab σcd"),
+        ("ci_lsr_area", "lateral strain response, chord to the 2D σcd"),
+        ("ci_cvs", "crack volumetric"),
+        ("ci_crack_onset", "first crack"),
+        ("ci_crack_fraction", "1 % of cracks"),
+    ):
+        print(f"  sigma_ci           {th[key] / 1e6:8.1f} MPa ({name})")
+    print(
+        f"  sigma_cd           {th['cd_volumetric'] / 1e6:8.1f} MPa (2D volumetric reversal, "
+        "ε_a + ε_l)"
+    )
+    print(
+        f"  sigma_cd           {th['cd_axisymmetric'] / 1e6:8.1f} MPa (lab volumetric reversal, "
+        "ε_a + 2ε_l)"
+    )
+    c = s["cracks"]
+    print(
+        f"  cracks             {c['total']:8d} ({c['intragrain']} intragrain, "
+        f"{c['grain_boundary']} grain boundary; {c['tensile']} tensile, {c['shear']} shear)"
+    )
+    for w in caught:
+        print(f"  warning: {w.message}")
+    print(
+        f"wrote {args.out}/specimen.png, report.png, summary.json, results.h5, history.csv, "
+        f"cracks.csv, vtk/ ({t2 - t0:.0f} s in all). LdB laboratory: UCS 200 ± 22 MPa, "
+        "E 69 ± 6 GPa, ν 0.26 ± 0.06, σci/σc 0.39–0.47, σcd/σc 0.70–0.80 (five seeds against "
+        "them: docs/validation.md)."
+    )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,188 @@
+"""Command-line entry point ``gbmpp``: ``ucs``, ``brazilian``, ``biaxial``, ``specimen``,
+``resume``, ``report``, ``demo``, ``sweep``, ``calibrate`` (the last two in gbmpp.cli.studies).
+
+Errors in arguments or rock files print one clear line and exit with status 2 (usage) or 1
+(bad value, failed run); no traceback. A test checkpoints to OUT/checkpoint.h5 every
+--checkpoint-every seconds; SIGINT or SIGTERM stops it at the next chunk with a final
+checkpoint and the partial results (exit status 128 + signal), and ``gbmpp resume OUT``
+continues it to the result an uninterrupted run gives.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from gbmpp import rocks
+from gbmpp._version import __version__
+from gbmpp.cli import demo, studies
+from gbmpp.cli.args import (
+    add_specimen_args,
+    fraction,
+    positive,
+    thread_count,
+    unit_interval,
+)
+from gbmpp.cli.watch import watch
+from gbmpp.engine import SimulationError
+from gbmpp.genesis import DEFAULT_DIAMETER, Specimen, make_specimen
+from gbmpp.io import TestResult, load_specimen, save_specimen
+from gbmpp.protocols import protocol, read_checkpoint, resume
+from gbmpp.protocols.ucs import DEFAULT_DAMPING, DEFAULT_SAFETY, DEFAULT_STRAIN_RATE
+from gbmpp.viz import plot_report, plot_specimen
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The `gbmpp` argument parser (every command, its flags and their defaults)."""
+    ap = argparse.ArgumentParser(prog="gbmpp", description="grain-based model of brittle rock")
+    ap.add_argument("--version", action="version", version=f"gbmpp {__version__}")
+    sub = ap.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("ucs", help="uniaxial compression test of a rectangular specimen")
+    add_specimen_args(p, "rectangle")
+    p.add_argument(
+        "--strain-rate",
+        type=positive,
+        default=DEFAULT_STRAIN_RATE,
+        help=f"1/s (default {DEFAULT_STRAIN_RATE:g}; halving it moves the LdB "
+        "preset's UCS by 4.2 %%, bench/RESULTS.md)",
+    )
+    p.add_argument(
+        "--stop",
+        type=fraction,
+        default=0.8,
+        help="stop once the stress falls below this fraction of the peak",
+    )
+    p.add_argument(
+        "--safety",
+        type=fraction,
+        default=DEFAULT_SAFETY,
+        help=f"timestep safety factor (default {DEFAULT_SAFETY:g})",
+    )
+    p.add_argument(
+        "--damping",
+        type=unit_interval,
+        default=DEFAULT_DAMPING,
+        help=f"local damping while loading, in [0, 1) (default {DEFAULT_DAMPING:g})",
+    )
+    p = sub.add_parser("brazilian", help="Brazilian test of a disc specimen")
+    add_specimen_args(p, "disc")
+    p.add_argument("--strain-rate", type=positive, default=0.5, help="1/s (default 0.5)")
+    p.add_argument("--stop", type=fraction, default=0.8)
+    p = sub.add_parser("biaxial", help="biaxial test with servo-controlled sides")
+    add_specimen_args(p, "rectangle")
+    p.add_argument(
+        "--confinement", type=positive, required=True, help="σ3 in Pa (e.g. 10e6 for 10 MPa)"
+    )
+    p.add_argument("--strain-rate", type=positive, default=1.0, help="1/s (default 1)")
+    p.add_argument("--stop", type=fraction, default=0.8)
+    p = sub.add_parser(
+        "specimen",
+        help="build a specimen; write specimen.h5 (for --specimen), its picture and summary",
+    )
+    add_specimen_args(p, "rectangle", test=False)
+    p.add_argument("--shape", choices=("rectangle", "disc"), default="rectangle")
+    p.add_argument(
+        "--diameter", type=positive, default=DEFAULT_DIAMETER, help="m, disc shape (0.05)"
+    )
+    p = sub.add_parser("resume", help="continue an interrupted test from OUT/checkpoint.h5")
+    p.add_argument("dir", type=Path, help="the test's output directory")
+    p.add_argument("--threads", type=thread_count, default=None, help="OpenMP threads")
+    p.add_argument("--quiet", action="store_true", help="no progress bars")
+    p.add_argument("--checkpoint-every", type=positive, default=600.0)
+    p = sub.add_parser("report", help="re-draw report.png from a test's output directory")
+    p.add_argument("dir", type=Path)
+    sub.add_parser("demo", help="the LdB granite UCS test (make demo)")
+    studies.add_parsers(sub, thread_count)
+    return ap
+
+
+def _make_specimen(args: argparse.Namespace) -> Specimen:
+    if getattr(args, "specimen", None) is not None:
+        return load_specimen(args.specimen, threads=args.threads)
+    rock = rocks.get(args.rock)
+    disc = getattr(args, "shape", "disc" if hasattr(args, "diameter") else "rectangle")
+    shape = (
+        {"shape": "disc", "diameter": args.diameter}
+        if disc == "disc"
+        else {"width": args.width, "height": args.height}
+    )
+    return make_specimen(
+        rock,
+        seed=args.seed,
+        grain_method=args.grains,
+        threads=args.threads,
+        progress=not args.quiet,
+        **shape,
+    )
+
+
+def _run(args: argparse.Namespace) -> int:
+    if args.command in studies.COMMANDS:
+        return studies.run(args)
+    if args.command == "demo":
+        demo.main([])
+        return 0
+    if args.command == "report":
+        res = TestResult.load(args.dir)
+        print(plot_report(res, args.dir / "report.png"))
+        return 0
+    if args.command == "resume":
+        state = read_checkpoint(args.dir / "checkpoint.h5", threads=args.threads)
+        return watch(
+            lambda c: resume(state, control=c, progress=not args.quiet),
+            args.dir,
+            args.checkpoint_every,
+            "resume",
+        )
+    spec = _make_specimen(args)
+    args.out.mkdir(parents=True, exist_ok=True)
+    if args.command == "specimen":
+        save_specimen(spec, args.out / "specimen.h5")
+        plot_specimen(spec, args.out / "specimen.png")
+        (args.out / "specimen.json").write_text(
+            json.dumps(spec.summary(), indent=2, default=float) + "\n"
+        )
+        print(
+            f"{spec.n_particles} discs, {spec.n_grains} grains, H = "
+            f"{spec.heterogeneity_index:.3f}; wrote {args.out}/specimen.h5, specimen.png, "
+            "specimen.json"
+        )
+        return 0
+    kw = {
+        "strain_rate": args.strain_rate,
+        "stop_fraction": args.stop,
+        "progress": not args.quiet,
+        "snapshots": args.vtk_strains,
+    }
+    if args.command == "ucs":
+        kw |= {"safety": args.safety, "damping": args.damping}
+    if args.command == "biaxial":
+        kw |= {"confinement": args.confinement}
+    run = protocol(args.command).run
+    return watch(
+        lambda c: run(spec, control=c, **kw), args.out, args.checkpoint_every, args.command
+    )
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return _run(args)
+    except (ValueError, OSError) as err:
+        print(f"gbmpp {args.command}: error: {err}", file=sys.stderr)
+        return 1
+    except SimulationError as err:
+        print(f"gbmpp {args.command}: the run failed: {err}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:  # a second Ctrl-C, or one during genesis: stop at once
+        print(
+            f"gbmpp {args.command}: interrupted (the last periodic checkpoint, if any, is intact)",
+            file=sys.stderr,
+        )
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,28 @@
+"""The engine face: the only package that talks to the C++ core (``gbmpp._core``).
+
+``Simulation`` holds the discs, walls, bonds and joints and steps them; ``ParallelBond`` and
+``SmoothJoint`` are the link parameters in PFC's names; ``write_h5``/``read_h5`` are the plain
+HDF5 files of the engine's writer.
+"""
+
+from gbmpp.engine.files import read_h5, write_h5
+from gbmpp.engine.links import ParallelBond, SmoothJoint
+from gbmpp.engine.simulation import (
+    MAX_STEPS,
+    MAX_THREADS,
+    Simulation,
+    SimulationError,
+    has_openmp,
+)
+
+__all__ = [
+    "MAX_STEPS",
+    "MAX_THREADS",
+    "ParallelBond",
+    "Simulation",
+    "SimulationError",
+    "SmoothJoint",
+    "has_openmp",
+    "read_h5",
+    "write_h5",
+]

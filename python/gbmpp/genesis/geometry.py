@@ -1,0 +1,84 @@
+"""Plane geometry for grain polygons: specimen outlines, areas, convex clipping, containment."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from matplotlib.path import Path
+
+DISC_SIDES = 720  # a disc outline as a regular 720-gon: area short by 1.3e-5 relative
+
+
+def polygon_area(poly: np.ndarray) -> float:
+    """Signed area (counter-clockwise positive) of a (k, 2) polygon, m²."""
+    x, y = poly[:, 0], poly[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+
+
+def clip_convex(poly: np.ndarray, clip: np.ndarray) -> np.ndarray:
+    """Sutherland–Hodgman: the part of `poly` inside the convex counter-clockwise `clip`."""
+    out = poly
+    for a, b in zip(clip, np.roll(clip, -1, axis=0), strict=True):
+        if len(out) == 0:
+            break
+        edge = b - a
+        side = edge[0] * (out[:, 1] - a[1]) - edge[1] * (out[:, 0] - a[0])  # > 0: inside
+        nxt = np.roll(out, -1, axis=0)
+        side_n = np.roll(side, -1)
+        kept = []
+        for p, q, sp, sq in zip(out, nxt, side, side_n, strict=True):
+            if sp >= 0:
+                kept.append(p)
+            if (sp >= 0) != (sq >= 0):
+                kept.append(p + (q - p) * (sp / (sp - sq)))
+        out = np.array(kept) if kept else np.zeros((0, 2))
+    return out
+
+
+@dataclass(frozen=True)
+class Outline:
+    """A convex specimen outline, counter-clockwise vertices (k, 2) in m."""
+
+    kind: str  # "rectangle" or "disc"
+    vertices: np.ndarray
+    width: float
+    height: float
+
+    @classmethod
+    def rectangle(cls, width: float, height: float) -> Outline:
+        v = np.array([[0.0, 0.0], [width, 0.0], [width, height], [0.0, height]])
+        return cls("rectangle", v, width, height)
+
+    @classmethod
+    def disc(cls, diameter: float) -> Outline:
+        t = np.linspace(0.0, 2 * np.pi, DISC_SIDES, endpoint=False)
+        c = 0.5 * diameter
+        v = np.column_stack([c + c * np.cos(t), c + c * np.sin(t)])
+        return cls("disc", v, diameter, diameter)
+
+    @property
+    def area(self) -> float:
+        return polygon_area(self.vertices)
+
+    def contains(self, points: np.ndarray) -> np.ndarray:
+        """(n,) bool: points (n, 2) inside the outline (a disc: the exact circle)."""
+        if self.kind == "disc":
+            c = 0.5 * self.width
+            return np.hypot(points[:, 0] - c, points[:, 1] - c) <= c
+        return Path(self.vertices).contains_points(points)
+
+
+def containing_polygon(points: np.ndarray, polygons: list[np.ndarray]) -> np.ndarray:
+    """(n,) index of the polygon containing each point, −1 for none, the first one for points on
+    a shared edge (checked in polygon order)."""
+    owner = np.full(len(points), -1, dtype=np.int64)
+    for g, poly in enumerate(polygons):
+        lo, hi = poly.min(axis=0), poly.max(axis=0)
+        cand = np.flatnonzero(
+            (owner < 0) & np.all(points >= lo, axis=1) & np.all(points <= hi, axis=1)
+        )
+        if len(cand):
+            inside = Path(poly).contains_points(points[cand])
+            owner[cand[inside]] = g
+    return owner

@@ -1,0 +1,273 @@
+"""A grain-based specimen: a bonded fine packing overlaid with polygonal grains. Contacts inside a
+grain get that mineral's parallel bond; contacts across grains get a smooth joint whose normal is
+the normal of the grain edge the centre line crosses (the nearest shared edge otherwise)."""
+
+from __future__ import annotations
+
+import math
+import numbers
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gbmpp.engine import Simulation
+from gbmpp.genesis.boundaries import joint_normals, microcracked
+from gbmpp.genesis.cache import cached_pack_box
+from gbmpp.genesis.geometry import Outline, containing_polygon
+from gbmpp.genesis.grains import METHODS, GrainStructure, build_grains
+from gbmpp.genesis.packing import Packing, check_threads, uniform_radii
+from gbmpp.rocks import Rock
+from gbmpp.rocks.heterogeneity import design_heterogeneity, realised_heterogeneity
+
+SHAPES = ("rectangle", "disc")
+# the lab specimens' default size, m: a 50 × 100 mm UCS or biaxial prism (ISRM's 1:2, at the
+# 50 mm of a PFC2D LdB specimen) and a 50 mm Brazilian disc
+DEFAULT_WIDTH = 0.05
+DEFAULT_HEIGHT = 0.10
+DEFAULT_DIAMETER = 0.05
+BOND_GAP = 1e-5  # × R_min: pairs closer than this get a bond or joint (PFC "bond gap")
+MAX_PARTICLES = 5e6  # beyond this the genesis runs for days: most likely a unit slip
+
+
+@dataclass
+class Specimen:
+    """A bonded GBM specimen ready for a lab test (walls not yet added)."""
+
+    rock: Rock
+    outline: Outline
+    seed: int
+    sim: Simulation
+    grains: GrainStructure
+    packing: Packing
+    particle_grain: np.ndarray  # (N,) grain index per disc
+    particle_mineral: np.ndarray  # (N,) mineral index per disc
+    n_bonds: int
+    n_joints: int
+    n_centre_line_normals: int  # joints whose grain edge was unusable (along the centre line)
+    n_microcracked_joints: int = 0  # joints that start unbonded (rock.microcrack_fraction)
+    heterogeneity: dict[str, dict[str, float]] = field(default_factory=dict)
+
+    @property
+    def n_particles(self) -> int:
+        return self.sim.n_particles
+
+    @property
+    def n_grains(self) -> int:
+        return self.grains.n_grains
+
+    @property
+    def heterogeneity_index(self) -> float:
+        """gbmpp's H = s/d̄ of the realised grains."""
+        return self.heterogeneity["realised"]["H"]
+
+    @property
+    def mean_grain_size(self) -> float:
+        """Realised rock mean grain size d̄ = Σ(φᵢ/d̄ᵢ)/Σ(φᵢ/d̄ᵢ²), m."""
+        return self.heterogeneity["realised"]["mean_grain_size_m"]
+
+    def area_fractions(self) -> dict[str, dict[str, float]]:
+        """Requested against realised area fraction per mineral."""
+        real = self.grains.area_fractions(len(self.rock.minerals))
+        return {
+            m.name: {"requested": m.fraction, "realised": float(real[k])}
+            for k, m in enumerate(self.rock.minerals)
+        }
+
+    def summary(self) -> dict[str, Any]:
+        return {
+            "rock": self.rock.name,
+            "shape": self.outline.kind,
+            "width_m": self.outline.width,
+            "height_m": self.outline.height,
+            "seed": self.seed,
+            "n_particles": self.n_particles,
+            "n_grains": self.n_grains,
+            "n_bonds": self.n_bonds,
+            "n_joints": self.n_joints,
+            "n_microcracked_joints": self.n_microcracked_joints,
+            "porosity": self.packing.porosity,
+            "genesis_stress_pa": list(self.packing.stress),
+            "floaters": self.packing.n_floaters,
+            "contacts_per_particle": self.packing.mean_contacts,
+            "heterogeneity": self.heterogeneity,
+            "area_fractions": self.area_fractions(),
+        }
+
+
+def _check_size(name: str, value: float, rock: Rock) -> None:
+    # bools are not lengths; a huge int would make math.isfinite raise OverflowError
+    number = isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_)
+    try:
+        x = float(value) if number else math.nan
+    except OverflowError:
+        x = math.inf
+    if not (math.isfinite(x) and x > 0):
+        raise ValueError(f"{name} = {value!r} is not allowed: it must be a finite length > 0 m")
+    d_max = max(m.grain_size.d_max for m in rock.minerals)
+    if value < 3 * d_max:
+        raise ValueError(
+            f"{name} = {value} m is not allowed: it must be at least 3 of the largest "
+            f"grains (3 × {d_max} m)"
+        )
+
+
+def make_specimen(
+    rock: Rock,
+    *,
+    shape: str = "rectangle",
+    width: float = DEFAULT_WIDTH,
+    height: float = DEFAULT_HEIGHT,
+    diameter: float = DEFAULT_DIAMETER,
+    seed: int = 1,
+    grain_method: str = "voids",
+    threads: int | None = None,
+    progress: bool = False,
+    packing_cache: str | Path | None = None,
+) -> Specimen:
+    """Build a GBM specimen of `rock`: a rectangle width × height (UCS, biaxial) or a disc of
+    `diameter` (Brazilian), in m. Deterministic for a seed.
+
+    packing_cache: a folder where the fine packing and the grain-disc packing are kept and looked
+    up (gbmpp.genesis.cache): specimens that differ only in micro-parameters share both, and
+    those that differ in grain sizes share the fine one. The specimen is the same with or
+    without it."""
+    if not isinstance(rock, Rock):
+        raise ValueError(
+            f"rock = {rock!r} is not allowed: give a gbmpp.Rock (e.g. "
+            "gbmpp.rocks.get('ldb-granite'))"
+        )
+    if not isinstance(shape, str) or shape not in SHAPES:
+        raise ValueError(f"shape = {shape!r} is not allowed: use one of {SHAPES}")
+    if not isinstance(grain_method, str) or grain_method not in METHODS:
+        raise ValueError(f"grain method = {grain_method!r} is not allowed: use one of {METHODS}")
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ValueError(f"seed = {seed!r} is not allowed: it must be an integer >= 0")
+    check_threads(threads)
+    if shape == "rectangle":
+        _check_size("width", width, rock)
+        _check_size("height", height, rock)
+        outline = Outline.rectangle(float(width), float(height))
+    else:
+        _check_size("diameter", diameter, rock)
+        outline = Outline.disc(float(diameter))
+    rng = np.random.default_rng(seed)
+    box_w, box_h = outline.width, outline.height
+    mean_r2 = (rock.radius_min**2 + rock.radius_min * rock.radius_max + rock.radius_max**2) / 3
+    n_expected = box_w * box_h * (1 - rock.porosity) / (np.pi * mean_r2)
+    if n_expected > MAX_PARTICLES:
+        raise ValueError(
+            f"a {box_w} × {box_h} m specimen with radius_min = {rock.radius_min} m "
+            f"needs {n_expected:.3g} discs: at most {MAX_PARTICLES:.0e} are allowed "
+            "(check the units: metres)"
+        )
+
+    # fine packing (the specimen's discs), then the disc cut for a Brazilian specimen
+    radii = uniform_radii(box_w * box_h, rock.porosity, rock.radius_min, rock.radius_max, rng)
+    inputs = {
+        "seed": int(rng.integers(2**31)),
+        "emod": rock.contact.emod,
+        "kratio": rock.contact.kratio,
+        "density": 2650.0,
+        "isotropic_stress": rock.isotropic_stress,
+    }
+    packing = cached_pack_box(
+        packing_cache,
+        box_w,
+        box_h,
+        radii,
+        **inputs,
+        threads=threads,
+        progress=progress,
+        label="specimen packing",
+    )
+    pos, rad = packing.positions, packing.radii
+    if shape == "disc":
+        keep = outline.contains(pos)
+        pos, rad = pos[keep], rad[keep]
+
+    grains = build_grains(
+        rock,
+        outline,
+        seed=int(rng.integers(2**31)),
+        method=grain_method,
+        progress=progress,
+        threads=threads,
+        packing_cache=packing_cache,
+    )
+    owner = containing_polygon(pos, grains.polygons)
+    lost = np.flatnonzero(owner < 0)
+    if len(lost):  # on the outline's edge, outside every clipped polygon: the nearest seed
+        d2 = ((pos[lost, None, :] - grains.seeds[None, :, :]) ** 2).sum(axis=2)
+        owner[lost] = np.argmin(d2 - grains.seed_radii[None, :] ** 2, axis=1)
+    mineral = grains.mineral[owner]
+
+    sim = Simulation(damping=0.7, num_threads=threads or os.cpu_count() or 1)
+    # the lab tests report no energies: skip their bookkeeping (the motion is identical, tested);
+    # set spec.sim.track_energy = True to have them
+    sim.track_energy = False
+    first = sim.add_discs(pos, rad, np.array([rock.minerals[k].density for k in mineral]))[0]
+    # rows along a Morton curve: neighbours close in memory (1.5x faster steps at 10k discs);
+    # the per-disc arrays follow the new row order
+    sim.sort_spatially()
+    tags = np.array(sim.tags)
+    order = tags - first
+    pos, rad, owner, mineral = pos[order], rad[order], owner[order], mineral[order]
+    sim.set_linear(emod=rock.contact.emod, kratio=rock.contact.kratio, fric=rock.contact.fric)
+    sim.grains[:] = owner
+    sim.minerals[:] = mineral
+    a, b = sim.pairs_within_gap(BOND_GAP * rock.radius_min)
+    row = np.empty(tags.max() + 1, dtype=np.int64)
+    row[tags] = np.arange(len(tags))
+    ga, gb = owner[row[a]], owner[row[b]]
+    inside = ga == gb
+    n_bonds = 0
+    for k, m in enumerate(rock.minerals):
+        sel = inside & (mineral[row[a]] == k)
+        if np.any(sel):
+            n_bonds += sim.add_parallel_bonds(a[sel], b[sel], m.bond)
+    across = ~inside
+    normals, fallback = joint_normals(
+        grains, ga[across], gb[across], pos[row[a[across]]], pos[row[b[across]]]
+    )
+    cracked = microcracked(seed, rock.microcrack_fraction, ga[across], gb[across])
+    n_joints = (
+        sim.add_smooth_joints(
+            a[across], b[across], rock.joint, normals, bonded=rock.joint.bonded & ~cracked
+        )
+        if np.any(across)
+        else 0
+    )
+    # the vessel is gone: relax the locked-in genesis stress into the bonds
+    for _ in range(40):
+        sim.run(250)
+        if sim.force_ratio() < 1e-4:
+            break
+
+    spec = Specimen(
+        rock,
+        outline,
+        seed,
+        sim,
+        grains,
+        packing,
+        owner,
+        mineral,
+        n_bonds,
+        n_joints,
+        fallback,
+        int(cracked.sum()),
+    )
+    whole = ~grains.clipped
+    spec.heterogeneity = {
+        "design": design_heterogeneity(rock),
+        "realised": realised_heterogeneity(
+            grains.equivalent_diameter[whole],
+            grains.mineral[whole],
+            grains.area_fractions(len(rock.minerals)),
+            len(rock.minerals),
+        ),
+    }
+    return spec

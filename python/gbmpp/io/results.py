@@ -1,0 +1,155 @@
+"""A lab test's results: summary (fixed keys, SI units), history columns, crack events; written
+as summary.json, results.h5 (HDF5), history.csv, cracks.csv, a PNG report and VTK snapshots
+(vtk/)."""
+
+from __future__ import annotations
+
+import json
+import math
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gbmpp.engine import read_h5, write_h5
+from gbmpp.genesis import Specimen
+from gbmpp.io import vtk
+from gbmpp.viz.report import plot_report
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None  # JSON has no NaN: a threshold that could not be picked
+    return value
+
+
+@dataclass
+class TestResult:
+    """What a protocol returns. ``summary`` holds the documented keys; ``history`` the sampled
+    columns (one row per chunk); ``cracks`` the crack events as numpy columns."""
+
+    summary: dict[str, Any]
+    history: dict[str, np.ndarray]
+    cracks: dict[str, np.ndarray]
+    specimen: Specimen | None = None  # the specimen it ran on
+    warnings: list[str] = field(default_factory=list)
+    snapshots: list[tuple[float, dict[str, np.ndarray]]] = field(default_factory=list)
+
+    __test__ = False  # not a pytest class
+
+    def save(self, out: str | Path, report: bool = True) -> Path:
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "summary.json").write_text(json.dumps(_jsonable(self.summary), indent=2) + "\n")
+        _write_csv(out / "history.csv", self.history)
+        _write_csv(out / "cracks.csv", self.cracks)
+        self.write_h5(out / "results.h5")
+        if self.snapshots:
+            vtk_dir = out / "vtk"
+            vtk_dir.mkdir(exist_ok=True)
+            for k, (_, snap) in enumerate(self.snapshots):
+                vtk.write_particles(vtk_dir / f"particles_{k:03d}.vtk", snap)
+                vtk.write_links(vtk_dir / f"links_{k:03d}.vtk", snap)
+            vtk.write_cracks(vtk_dir / "cracks.vtk", self.cracks)
+            (vtk_dir / "strains.txt").write_text(
+                "".join(f"{k:03d} {strain:.6e}\n" for k, (strain, _) in enumerate(self.snapshots))
+            )
+        if report:
+            plot_report(self, out / "report.png")
+        return out
+
+    def write_h5(self, path: str | Path) -> Path:
+        """results.h5 through the engine's HDF5 writer: history/*, cracks/*, specimen/* and the
+        summary as a JSON string attribute; written to a temporary file, then renamed."""
+        data: dict[str, np.ndarray] = {}
+        data.update({f"history/{k}": np.asarray(v) for k, v in self.history.items()})
+        data.update({f"cracks/{k}": np.asarray(v) for k, v in self.cracks.items()})
+        if self.specimen is not None:
+            sim = self.specimen.sim
+            data.update(
+                {
+                    "specimen/positions": np.array(sim.positions),
+                    "specimen/radii": np.array(sim.radii),
+                    "specimen/tags": np.array(sim.tags),
+                    "specimen/grain": np.array(sim.grains),
+                    "specimen/mineral": np.array(sim.minerals),
+                }
+            )
+        attrs = {"summary": json.dumps(_jsonable(self.summary)), "format": "gbmpp results 1"}
+        return write_h5(path, data, attrs)
+
+    @classmethod
+    def read_h5(cls, path: str | Path) -> TestResult:
+        """Read results.h5 (a damaged or foreign file gives a ValueError naming it)."""
+        data, attrs = read_h5(path)
+        if attrs.get("format") != "gbmpp results 1" or "summary" not in attrs:
+            raise ValueError(f"{path} is an HDF5 file but not gbmpp results")
+        history = {k.split("/", 1)[1]: v for k, v in data.items() if k.startswith("history/")}
+        cracks = {k.split("/", 1)[1]: v for k, v in data.items() if k.startswith("cracks/")}
+        return cls(json.loads(attrs["summary"]), history, cracks)
+
+    @classmethod
+    def load(cls, out: str | Path) -> TestResult:
+        """Read what `save` wrote (no specimen: the report's crack map has no grains then)."""
+        out = Path(out)
+        try:
+            summary = json.loads((out / "summary.json").read_text())
+            history = _read_csv(out / "history.csv")
+            cracks = _read_csv(out / "cracks.csv")
+        except FileNotFoundError as err:
+            raise ValueError(
+                f"{out} is not a gbmpp test output: {err.filename} is missing"
+            ) from None
+        except (json.JSONDecodeError, ValueError) as err:
+            raise ValueError(f"{out} holds a damaged result file: {err}") from None
+        _check_summary(summary, out / "summary.json")
+        return cls(summary, history, cracks)
+
+
+def _check_summary(summary: Any, path: Path) -> None:
+    """The fields the report reads: a summary without them is not one of ours (or damaged)."""
+    ok = (
+        isinstance(summary, dict)
+        and isinstance(summary.get("test"), str)
+        and isinstance(summary.get("rock"), str)
+        and isinstance(summary.get("thresholds"), dict)
+        and isinstance(summary["thresholds"].get("peak_stress"), int | float)
+        and isinstance(summary.get("cracks"), dict)
+        and isinstance(summary["cracks"].get("total"), int)
+    )
+    if not ok:
+        raise ValueError(
+            f"{path} is not a gbmpp test summary: it needs test, rock, "
+            "thresholds.peak_stress and cracks.total"
+        )
+
+
+def _read_csv(path: Path) -> dict[str, np.ndarray]:
+    with path.open() as f:
+        names = f.readline().strip().split(",")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # a header-only file: no rows, no warning
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    if data.size == 0:
+        return {k: np.zeros(0) for k in names}
+    if data.shape[1] != len(names):
+        raise ValueError(f"{path.name} has {data.shape[1]} columns for {len(names)} names")
+    return {k: data[:, i] for i, k in enumerate(names)}
+
+
+def _write_csv(path: Path, columns: dict[str, np.ndarray]) -> None:
+    names = list(columns)
+    data = (
+        np.column_stack([np.asarray(columns[k], dtype=float) for k in names])
+        if names
+        else np.zeros((0, 0))
+    )
+    np.savetxt(path, data, delimiter=",", header=",".join(names), comments="", fmt="%.10g")

@@ -1,0 +1,76 @@
+"""The loading loop of the compression protocols: platens driven at a strain rate (ramped), the
+engine stepping in chunks, one history sample per chunk, until the post-peak stop."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from tqdm import tqdm
+
+from gbmpp.engine import SimulationError
+from gbmpp.io.vtk import snapshot
+from gbmpp.protocols.control import Control
+from gbmpp.protocols.platens import Loading
+from gbmpp.protocols.state import TestState
+
+MIN_SAMPLES = 20  # no post-peak stop before this many samples
+
+
+def drive(
+    state: TestState,
+    *,
+    progress: bool,
+    label: str,
+    before_chunk: Callable[[Loading], float] | None = None,
+    control: Control | None = None,
+) -> str:
+    """Load `state` (its params hold strain_rate, stop_fraction, max_strain, chunk, ramp_steps,
+    snapshots) until the stress falls below stop_fraction × peak
+    after the peak, or the axial strain reaches max_strain. Returns why it stopped.
+    `before_chunk` (optional) runs before every chunk and returns the lateral stress to record
+    (biaxial servo). A VTK snapshot is kept at the first sample past each snapshot strain, and
+    at the end. Everything the loop needs is read from the state, so a test resumed from a
+    checkpoint (`control` polls between chunks) continues exactly as it would have."""
+    load, p = state.load, state.params
+    chunk, ramp_steps = int(p["chunk"]), int(p["ramp_steps"])
+    stop_fraction, max_strain = float(p["stop_fraction"]), float(p["max_strain"])
+    pending = sorted(float(e) for e in p["snapshots"])[len(load.snapshots) :]
+    sim = load.sim
+    speed = 0.5 * float(p["strain_rate"]) * load.height0  # each platen
+    # the first sample is the state before loading: not a peak
+    peak = max(load.history["axial_stress"][1:], default=0.0)
+    bar = tqdm(desc=label, unit="step", disable=not progress, leave=False, mininterval=1.0)
+    reason = "max_strain"
+    try:
+        while True:
+            if control is not None:
+                control.poll(state)
+            done = sim.step - load.start_step
+            ramp = min(1.0, (done + chunk) / ramp_steps) if ramp_steps > 0 else 1.0
+            sim.set_wall_velocity(load.bottom, (0.0, speed * ramp))
+            sim.set_wall_velocity(load.top, (0.0, -speed * ramp))
+            lateral = before_chunk(load) if before_chunk else 0.0
+            sim.run(chunk)
+            bar.update(chunk)
+            row = load.sample(lateral)
+            while pending and row["axial_strain"] >= pending[0]:
+                load.snapshots.append((row["axial_strain"], snapshot(sim)))
+                pending.pop(0)
+            s = row["axial_stress"]
+            peak = max(peak, s)
+            bar.set_postfix(stress_mpa=f"{s / 1e6:.1f}", strain=f"{row['axial_strain']:.2e}")
+            # after enough samples to analyse (a seating blip at the start is not a peak)
+            if len(load.history["step"]) >= MIN_SAMPLES and s < stop_fraction * peak:
+                reason = "post_peak"
+                break
+            if row["axial_strain"] >= max_strain:
+                break
+    except SimulationError as err:
+        err.state = state  # the caller can keep the partial results
+        raise
+    finally:
+        bar.close()
+        load.snapshots.append((load.history["axial_strain"][-1], snapshot(sim)))
+        sim.set_wall_velocity(load.bottom, (0.0, 0.0))
+        sim.set_wall_velocity(load.top, (0.0, 0.0))
+    return reason

@@ -1,0 +1,321 @@
+"""Rock description: minerals (area fraction, grain-size distribution, density, parallel-bond
+micro-parameters, colour) and the rock (grain-boundary smooth joints, linear contacts, particle
+radii, porosity). Validated on construction; loadable from and savable to TOML (the rock file
+format: rocks/presets/ldb-granite.toml is an annotated example).
+
+Grain sizes are equivalent diameters d = 2√(A/π) of the grain polygons [m], uniform between
+``d_min`` and ``d_max`` (PFC's uniform size distribution). A mean and a standard deviation
+are accepted as the uniform distribution with those moments (``GrainSize.from_mean_sd``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import tomli_w
+
+from gbmpp.engine import ParallelBond, SmoothJoint
+from gbmpp.util.config import build_dataclass, check_table, dataclass_fields, read_toml
+from gbmpp.util.validate import finite_positive, number
+
+FRACTION_TOLERANCE = 1e-6  # area fractions must sum to 1 within this (they are inputs, not data)
+# A random 2D packing cannot be denser than hexagonal close packing (porosity 0.093); above 0.4
+# the discs no longer form a connected solid at the low genesis stress.
+POROSITY_RANGE = (0.10, 0.40)
+
+
+def _name(field_name: str, value: Any) -> None:
+    if not (isinstance(value, str) and value):
+        raise ValueError(f"{field_name} = {value!r} is not allowed: give a non-empty string")
+
+
+def _instance(field_name: str, value: Any, cls: type) -> None:
+    if not isinstance(value, cls):
+        raise ValueError(
+            f"{field_name} = {value!r} is not allowed: it must be a gbmpp.{cls.__name__}"
+        )
+
+
+@dataclass(frozen=True)
+class GrainSize:
+    """Uniform distribution of grain equivalent diameters in [d_min, d_max] (m)."""
+
+    d_min: float
+    d_max: float
+
+    def __post_init__(self) -> None:
+        finite_positive("d_min", self.d_min)
+        finite_positive("d_max", self.d_max)
+        if self.d_max < self.d_min:
+            raise ValueError(
+                f"d_max = {self.d_max} is not allowed: it must be >= d_min = {self.d_min}"
+            )
+
+    @classmethod
+    def from_mean_sd(cls, mean: float, sd: float) -> GrainSize:
+        """The uniform distribution with this mean and standard deviation (m)."""
+        finite_positive("grain size mean", mean)
+        allowed = "a finite number >= 0"
+        sd = number("grain size sd", sd, allowed)
+        if not (math.isfinite(sd) and sd >= 0):
+            raise ValueError(f"grain size sd = {sd!r} is not allowed: it must be {allowed}")
+        half = math.sqrt(3.0) * sd
+        if half >= mean:
+            raise ValueError(
+                f"grain size sd = {sd} is too large for mean = {mean}: a uniform "
+                f"distribution needs sd < mean/√3 = {mean / math.sqrt(3):.4g}"
+            )
+        return cls(mean - half, mean + half)
+
+    @property
+    def mean(self) -> float:
+        return 0.5 * (self.d_min + self.d_max)
+
+    @property
+    def sd(self) -> float:
+        return (self.d_max - self.d_min) / math.sqrt(12.0)
+
+
+@dataclass(frozen=True)
+class Mineral:
+    """One mineral phase. ``fraction`` is its area fraction in the rock."""
+
+    name: str
+    fraction: float
+    grain_size: GrainSize
+    density: float  # kg/m³
+    bond: ParallelBond
+    color: str = "#999999"
+
+    def __post_init__(self) -> None:
+        _name("mineral name", self.name)
+        allowed = "a number in (0, 1]"
+        fraction = number(f"fraction of {self.name}", self.fraction, allowed)
+        if not (math.isfinite(fraction) and 0 < fraction <= 1):
+            raise ValueError(
+                f"fraction of {self.name} = {self.fraction!r} is not allowed: it must lie in (0, 1]"
+            )
+        _instance(f"grain_size of {self.name}", self.grain_size, GrainSize)
+        finite_positive(f"density of {self.name}", self.density)
+        _instance(f"bond of {self.name}", self.bond, ParallelBond)
+        if not isinstance(self.color, str):  # written to TOML, read back as a string
+            raise ValueError(
+                f"color of {self.name} = {self.color!r} is not allowed: give a "
+                "matplotlib colour string such as '#999999'"
+            )
+
+
+@dataclass(frozen=True)
+class LinearContact:
+    """Linear contacts between discs (PFC ``linear``, deformability method)."""
+
+    emod: float  # Pa, E*
+    kratio: float  # kn/ks
+    fric: float = 0.5
+
+    def __post_init__(self) -> None:
+        finite_positive("contact emod", self.emod)
+        finite_positive("contact kratio", self.kratio)
+        fric = number("contact fric", self.fric, "a finite number >= 0")
+        if not (math.isfinite(fric) and fric >= 0):
+            raise ValueError(f"contact fric = {self.fric!r} is not allowed: it must be >= 0")
+
+
+@dataclass(frozen=True)
+class Rock:
+    """A rock: its minerals, grain-boundary joints, contacts and particle resolution."""
+
+    name: str
+    minerals: tuple[Mineral, ...]
+    joint: SmoothJoint
+    contact: LinearContact
+    radius_min: float  # m, smallest disc radius of the fine packing
+    radius_ratio: float = 1.66  # Rmax/Rmin
+    porosity: float = 0.16  # 2D porosity of the fine packing
+    isotropic_stress: float = 0.1e6  # Pa, installed at genesis
+    notes: Mapping[str, str] = field(default_factory=dict)  # where each number came from
+    # fraction of grain boundaries (grain pairs sharing an edge) whose smooth joints start
+    # unbonded (sj_state 0): pre-existing grain-boundary microcracks, closed and frictional
+    microcrack_fraction: float = 0.0
+
+    def __post_init__(self) -> None:
+        _name("rock name", self.name)
+        if isinstance(self.minerals, str | Mapping) or not isinstance(self.minerals, Iterable):
+            raise ValueError(
+                f"minerals = {self.minerals!r} is not allowed: give a sequence of gbmpp.Mineral"
+            )
+        object.__setattr__(self, "minerals", tuple(self.minerals))
+        for k, m in enumerate(self.minerals):
+            _instance(f"minerals[{k}]", m, Mineral)
+        _instance("joint", self.joint, SmoothJoint)
+        _instance("contact", self.contact, LinearContact)
+        if not isinstance(self.notes, Mapping) or not all(
+            isinstance(k, str) and isinstance(v, str) for k, v in self.notes.items()
+        ):
+            raise ValueError(f"notes = {self.notes!r} is not allowed: give a table of strings")
+        if not self.minerals:
+            raise ValueError("minerals is empty: a rock needs at least one mineral")
+        names = [m.name for m in self.minerals]
+        if len(set(names)) != len(names):
+            raise ValueError(f"mineral names must be unique, got {names}")
+        total = sum(m.fraction for m in self.minerals)
+        if abs(total - 1.0) > FRACTION_TOLERANCE:
+            listing = ", ".join(f"{m.name} {m.fraction}" for m in self.minerals)
+            raise ValueError(
+                f"mineral fractions sum to {total:.6g} ({listing}): they must sum to 1"
+            )
+        finite_positive("radius_min", self.radius_min)
+        ratio = number("radius_ratio", self.radius_ratio, "a finite number >= 1")
+        if not (math.isfinite(ratio) and ratio >= 1):
+            raise ValueError(
+                f"radius_ratio = {self.radius_ratio!r} is not allowed: it must be >= 1"
+            )
+        lo, hi = POROSITY_RANGE
+        porosity = number("porosity", self.porosity, f"a number in [{lo}, {hi}]")
+        if not (math.isfinite(porosity) and lo <= porosity <= hi):
+            raise ValueError(
+                f"porosity = {self.porosity!r} is not allowed: a random 2D packing "
+                f"reaches {lo} to {hi}"
+            )
+        finite_positive("isotropic_stress", self.isotropic_stress)
+        cracked = number("microcrack_fraction", self.microcrack_fraction, "a number in [0, 1)")
+        if not (math.isfinite(cracked) and 0 <= cracked < 1):
+            raise ValueError(
+                f"microcrack_fraction = {self.microcrack_fraction!r} is not allowed: "
+                "it must lie in [0, 1) (1 would leave no bonded grain boundary)"
+            )
+        if not math.isfinite(float(self.radius_min) * ratio):
+            raise ValueError(
+                f"radius_min × radius_ratio = {self.radius_min!r} × "
+                f"{self.radius_ratio!r} is not allowed: radius_max must be finite"
+            )
+        for m in self.minerals:
+            if m.grain_size.mean < 2 * self.radius_max:
+                raise ValueError(
+                    f"grain size of {m.name} (mean {m.grain_size.mean:.4g} m) is not allowed: it "
+                    f"must be at least one disc diameter, 2·radius_max = {2 * self.radius_max:.4g}"
+                    " m, or its grains hold no disc"
+                )
+
+    @property
+    def radius_max(self) -> float:
+        return self.radius_min * self.radius_ratio
+
+    def mineral_index(self, name: str) -> int:
+        for k, m in enumerate(self.minerals):
+            if m.name == name:
+                return k
+        raise ValueError(
+            f"mineral {name!r} is not in rock {self.name!r}: {[m.name for m in self.minerals]}"
+        )
+
+    # ------------------------------------------------------------------ TOML
+    def to_dict(self) -> dict[str, Any]:
+        def strip(obj: Any) -> dict[str, Any]:
+            return {k: v for k, v in dataclasses.asdict(obj).items() if v is not None}
+
+        return {
+            "name": self.name,
+            "radius_min": self.radius_min,
+            "radius_ratio": self.radius_ratio,
+            "porosity": self.porosity,
+            "isotropic_stress": self.isotropic_stress,
+            "microcrack_fraction": self.microcrack_fraction,
+            "contact": strip(self.contact),
+            "joint": strip(self.joint),
+            "minerals": [
+                {
+                    "name": m.name,
+                    "fraction": m.fraction,
+                    "d_min": m.grain_size.d_min,
+                    "d_max": m.grain_size.d_max,
+                    "density": m.density,
+                    "color": m.color,
+                    "bond": strip(m.bond),
+                }
+                for m in self.minerals
+            ],
+            "notes": dict(self.notes),
+        }
+
+    def save(self, path: str | Path) -> None:
+        Path(path).write_text(tomli_w.dumps(self.to_dict()), encoding="utf-8")  # TOML is UTF-8
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], source: str = "rock") -> Rock:
+        return _rock_from_dict(data, source)
+
+
+def _rock_from_dict(data: Mapping[str, Any], source: str) -> Rock:
+    top = check_table(
+        data,
+        [
+            "name",
+            "radius_min",
+            "radius_ratio",
+            "porosity",
+            "isotropic_stress",
+            "microcrack_fraction",
+            "contact",
+            "joint",
+            "minerals",
+            "notes",
+        ],
+        source,
+        ["name", "radius_min", "contact", "joint", "minerals"],
+    )
+    contact = build_dataclass(
+        LinearContact,
+        check_table(top.pop("contact"), dataclass_fields(LinearContact), f"{source} [contact]"),
+        f"{source} [contact]",
+    )
+    joint = build_dataclass(
+        SmoothJoint,
+        check_table(top.pop("joint"), dataclass_fields(SmoothJoint), f"{source} [joint]"),
+        f"{source} [joint]",
+    )
+    raw = top.pop("minerals")
+    if not isinstance(raw, list):
+        raise ValueError(f"{source}: minerals must be an array of tables ([[minerals]])")
+    minerals = []
+    for k, entry in enumerate(raw):
+        where = f"{source} minerals[{k}]"
+        m = check_table(
+            entry,
+            ["name", "fraction", "d_min", "d_max", "density", "color", "bond"],
+            where,
+            ["name", "fraction", "d_min", "d_max", "density", "bond"],
+        )
+        bond = build_dataclass(
+            ParallelBond,
+            check_table(m.pop("bond"), dataclass_fields(ParallelBond), f"{where}.bond"),
+            f"{where}.bond",
+        )
+        size = build_dataclass(GrainSize, {"d_min": m.pop("d_min"), "d_max": m.pop("d_max")}, where)
+        minerals.append(build_dataclass(Mineral, m | {"grain_size": size, "bond": bond}, where))
+    return build_dataclass(
+        Rock, top | {"contact": contact, "joint": joint, "minerals": tuple(minerals)}, source
+    )
+
+
+def loads_rock(text: str, source: str = "rock") -> Rock:
+    """Read a rock from TOML text (the format ``Rock.save`` writes); `source` names it in
+    errors. Bad text or values raise ValueError naming the field."""
+    if not isinstance(text, str):
+        raise ValueError(f"{source}: TOML text must be a str, got {type(text).__name__}")
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise ValueError(f"rock file {source} is not valid TOML: {err}") from None
+    return _rock_from_dict(data, source)
+
+
+def load_rock(path: str | Path) -> Rock:
+    """Read a rock from a TOML file (the format ``Rock.save`` writes)."""
+    return _rock_from_dict(read_toml(path, "rock file"), str(Path(path)))

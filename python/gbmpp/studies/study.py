@@ -1,0 +1,283 @@
+"""A sweep file (`gbmpp sweep FILE.toml`): a base rock, seeds, tests and cases; each case is the
+rock at one grain-size heterogeneity level (gbmpp.rocks.heterogeneity.grain_size_level). Every
+(case, seed, test) is one task. The summary holds per-case means and standard deviations over
+the seeds and straight-line fits of each quantity against the realised H.
+
+    rock = "ldb-granite"      # a preset or a rock .toml (relative to this file)
+    seeds = [1, 2, 3, 4, 5]
+    tests = ["ucs"]           # ucs, brazilian, biaxial
+    retries = 1
+    [specimen]                # m
+    width = 0.05
+    height = 0.10
+    [ucs]                     # keyword arguments of the protocol (SI units)
+    strain_rate = 2.0
+    [[cases]]
+    name = "equal-means"
+    contrast = 0.0            # between-mineral contrast of the means (0: all equal)
+    spread = 0.3              # relative half-width of each mineral's sizes
+    mean = 2.2e-3             # optional: the mixture's d̄ to hold, m (default the base rock's)
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gbmpp import rocks
+from gbmpp.rocks import Rock
+from gbmpp.rocks.heterogeneity import design_heterogeneity, grain_size_level
+from gbmpp.studies.sweep import TESTS, Task
+from gbmpp.studies.tables import group_stats
+from gbmpp.util.config import read_toml, seed_list, specimen_sizes
+from gbmpp.util.validate import finite
+
+# quantities summarised per case (the row columns of gbmpp.studies.sweep.result_row)
+STUDY_COLUMNS = (
+    "H",
+    "mean_grain_size_m",
+    "n_grains",
+    "n_joints",
+    "peak_stress_pa",
+    "youngs_modulus_pa",
+    "poisson_ratio",
+    "ci_lsr_pa",
+    "ci_lsr_area_pa",
+    "ci_cvs_pa",
+    "ci_crack_fraction_pa",
+    "cd_pa",
+    "cd_axisymmetric_pa",
+    "tensile_strength_pa",
+    "cracks_at_peak_intragrain",
+    "cracks_at_peak_grain_boundary",
+    "cracks_intragrain",
+    "cracks_grain_boundary",
+)
+FITTED = (
+    "ci_lsr_pa",
+    "cd_pa",
+    "cd_axisymmetric_pa",
+    "peak_stress_pa",
+    "youngs_modulus_pa",
+    "tensile_strength_pa",
+)
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str
+    rock: Rock
+    labels: Mapping[str, Any] = field(default_factory=dict)
+
+
+@dataclass
+class SweepSpec:
+    rock: Rock
+    cases: list[Case]
+    seeds: list[int]
+    tests: list[str]
+    size: dict[str, float]
+    params: dict[str, dict[str, Any]]
+    retries: int = 1
+
+    def tasks(self) -> list[Task]:
+        out = []
+        for case in self.cases:
+            d = case.rock.to_dict()
+            for seed in self.seeds:
+                for test in self.tests:
+                    out.append(
+                        Task(
+                            f"{case.name}/{test}/{seed}",
+                            d,
+                            test,
+                            seed,
+                            self.size,
+                            self.params.get(test, {}),
+                            {"case": case.name, **dict(case.labels)},
+                        )
+                    )
+        return out
+
+
+def _level(source: str, k: int, entry: Any, base: Rock) -> Case:
+    where = f"{source} cases[{k}]"
+    if not isinstance(entry, Mapping):
+        raise ValueError(f"{where} must be a table ([[cases]])")
+    unknown = sorted(set(entry) - {"name", "contrast", "spread", "mean"})
+    if unknown:
+        raise ValueError(
+            f"{where}: unknown key(s) {unknown}; allowed: name, contrast, spread, mean"
+        )
+    name = entry.get("name", f"case{k}")
+    if not (isinstance(name, str) and name and "/" not in name):
+        raise ValueError(f"{where}: name = {name!r} is not allowed: a non-empty string without /")
+    labels: dict[str, Any] = {}
+    rock = base
+    if {"contrast", "spread", "mean"} & set(entry):
+        c = entry.get("contrast", 1.0)
+        h = entry.get("spread", 0.0)
+        mean = entry.get("mean")
+        c, h = finite(f"{where}: contrast", c), finite(f"{where}: spread", h)
+        mean = None if mean is None else finite(f"{where}: mean", mean)
+        try:
+            rock = grain_size_level(base, c, h, mean)
+        except ValueError as err:
+            raise ValueError(f"{where}: {err}") from None
+        labels = {"contrast": c, "spread": h}
+        if mean is not None:
+            labels["mean_design_m"] = mean
+    labels["H_design"] = design_heterogeneity(rock)["H"]
+    return Case(name, rock, labels)
+
+
+def load_sweep(path: str | Path) -> SweepSpec:
+    return sweep_from_dict(read_toml(path, "sweep file"), str(path), Path(path).parent)
+
+
+def sweep_from_dict(
+    data: Mapping[str, Any], source: str = "sweep", folder: Path | None = None
+) -> SweepSpec:
+    allowed = {"rock", "seeds", "tests", "retries", "specimen", "cases", *TESTS}
+    unknown = sorted(set(data) - allowed)
+    if unknown:
+        raise ValueError(f"{source}: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
+    ref = data.get("rock", "ldb-granite")
+    if not isinstance(ref, str):
+        raise ValueError(f"{source}: rock = {ref!r} is not allowed: a preset name or a .toml path")
+    if ref not in rocks.names() and folder is not None and not Path(ref).is_absolute():
+        ref = str(folder / ref)
+    base = rocks.get(ref)
+    seeds = seed_list(source, "seeds", data.get("seeds", [1, 2, 3, 4, 5]))
+    tests = data.get("tests", ["ucs"])
+    if not (isinstance(tests, list) and tests and all(t in TESTS for t in tests)):
+        raise ValueError(f"{source}: tests = {tests!r} is not allowed: a list from {TESTS}")
+    retries = data.get("retries", 1)
+    if isinstance(retries, bool) or not isinstance(retries, int) or not 0 <= retries <= 10:
+        raise ValueError(f"{source}: retries = {retries!r} is not allowed: an integer in [0, 10]")
+    size = specimen_sizes(source, data.get("specimen", {}))
+    params = {}
+    for t in TESTS:
+        table = data.get(t, {})
+        if not isinstance(table, Mapping):
+            raise ValueError(f"{source}: [{t}] must be a table of protocol arguments")
+        params[t] = dict(table)
+    if "biaxial" in tests and "confinement" not in params["biaxial"]:
+        raise ValueError(f"{source}: a biaxial sweep needs [biaxial] confinement = ... (Pa)")
+    raw = data.get("cases", [{"name": "base"}])
+    if not isinstance(raw, list) or not raw:
+        raise ValueError(f"{source}: cases must be a non-empty array of tables ([[cases]])")
+    cases = [_level(source, k, e, base) for k, e in enumerate(raw)]
+    names = [c.name for c in cases]
+    if len(set(names)) != len(names):
+        raise ValueError(f"{source}: case names must be unique, got {names}")
+    return SweepSpec(base, cases, seeds, list(tests), size, params, retries)
+
+
+def fit_line(x: Sequence[float], y: Sequence[float]) -> dict[str, float]:
+    """Least-squares y = a + b·x over finite pairs: a, b, r² and the slope's standard error."""
+    xa, ya = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    ok = np.isfinite(xa) & np.isfinite(ya)
+    xa, ya = xa[ok], ya[ok]
+    n = len(xa)
+    if n < 3 or np.ptp(xa) == 0:
+        return {
+            "n": n,
+            "intercept": math.nan,
+            "slope": math.nan,
+            "r2": math.nan,
+            "slope_se": math.nan,
+        }
+    b, a = np.polyfit(xa, ya, 1)
+    res = ya - (a + b * xa)
+    ss_tot = float(np.sum((ya - ya.mean()) ** 2))
+    r2 = 1.0 - float(np.sum(res**2)) / ss_tot if ss_tot > 0 else math.nan
+    se = math.sqrt(float(np.sum(res**2)) / (n - 2) / float(np.sum((xa - xa.mean()) ** 2)))
+    return {"n": n, "intercept": float(a), "slope": float(b), "r2": r2, "slope_se": se}
+
+
+def summarise(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    """Per test: per-case statistics over the seeds and fits of every FITTED quantity against the
+    realised H (each ok row one point); and the failed tasks."""
+    tests: dict[str, Any] = {}
+    for test in dict.fromkeys(r["test"] for r in rows):
+        mine = [r for r in rows if r["test"] == test]
+        ok = [r for r in mine if r.get("status") == "ok"]
+        tests[test] = {
+            "cases": group_stats(mine, "case", STUDY_COLUMNS),
+            "fits_vs_H": {
+                q: fit_line([r["H"] for r in ok], [r.get(q, math.nan) for r in ok]) for q in FITTED
+            },
+        }
+    failed = [
+        {"name": r["name"], "error": r.get("error", "")} for r in rows if r.get("status") != "ok"
+    ]
+    return {"tests": tests, "failed": failed, "n_rows": len(rows)}
+
+
+# (column, header, scale) of the markdown tables
+_MD_UCS = (
+    ("H", "H (realised)", 1.0),
+    ("n_joints", "grain-boundary contacts", 1.0),
+    ("peak_stress_pa", "σc, MPa", 1e6),
+    ("ci_lsr_pa", "σci LSR, MPa", 1e6),
+    ("cd_pa", "σcd (ε_a + ε_l), MPa", 1e6),
+    ("cd_axisymmetric_pa", "σcd (ε_a + 2ε_l), MPa", 1e6),
+    ("youngs_modulus_pa", "E, GPa", 1e9),
+    ("poisson_ratio", "ν", 1.0),
+    ("cracks_at_peak_intragrain", "intragrain cracks at peak", 1.0),
+    ("cracks_at_peak_grain_boundary", "grain-boundary cracks at peak", 1.0),
+)
+_MD_BTS = (
+    ("H", "H (realised)", 1.0),
+    ("tensile_strength_pa", "BTS, MPa", 1e6),
+    ("cracks_grain_boundary", "grain-boundary cracks", 1.0),
+)
+
+
+def _cell(entry: Mapping[str, Any], col: str, scale: float) -> str:
+    mean, sd = entry.get(col, math.nan) / scale, entry.get(f"{col}_sd", math.nan) / scale
+    digits = 3 if scale == 1.0 and abs(mean) < 10 else 1
+    return f"{mean:.{digits}f} ± {sd:.{digits}f}" if math.isfinite(sd) else f"{mean:.{digits}f}"
+
+
+def markdown(summary: Mapping[str, Any]) -> str:
+    """Per-case tables (mean ± sample standard deviation over the seeds) and the fits against
+    H, as markdown."""
+    lines: list[str] = []
+    for test, entry in summary["tests"].items():
+        cols = _MD_UCS if test != "brazilian" else _MD_BTS
+        lines += [
+            f"**{test}**",
+            "",
+            "| case | n | " + " | ".join(c[1] for c in cols) + " |",
+            "|---" * (len(cols) + 2) + "|",
+        ]
+        for c in entry["cases"]:
+            lines.append(
+                f"| {c['case']} | {c['n']} | "
+                + " | ".join(_cell(c, col, sc) for col, _, sc in cols)
+                + " |"
+            )
+        lines += [
+            "",
+            "| fit against H | intercept | slope | slope s.e. | r² | n |",
+            "|---|---|---|---|---|---|",
+        ]
+        for q, f in entry["fits_vs_H"].items():
+            if math.isfinite(f["slope"]):
+                sc = 1e9 if q == "youngs_modulus_pa" else 1e6
+                unit = "GPa" if sc == 1e9 else "MPa"
+                lines.append(
+                    f"| {q} ({unit}) | {f['intercept'] / sc:.1f} | {f['slope'] / sc:.1f}"
+                    f" | {f['slope_se'] / sc:.1f} | {f['r2']:.2f} | {f['n']} |"
+                )
+        lines.append("")
+    for f in summary["failed"]:
+        lines.append(f"- failed: {f['name']}: {f['error']}")
+    return "\n".join(lines) + "\n"

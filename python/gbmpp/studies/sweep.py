@@ -1,0 +1,257 @@
+"""Many specimens, one table: a sweep runs lab tests on a list of (rock, seed, test) tasks in a
+local process pool or on a Dask distributed cluster and gathers one row per task.
+
+Each task is one specimen: genesis (through the shared packing cache) and one test, in a worker.
+A task that raises is tried again up to ``retries`` times; one that still fails gets a row with
+``status = "failed"`` and the error, so a table always has a row for every task, in task order.
+Results do not depend on where a task ran: a task draws nothing from its worker.
+
+A finished row also carries the test's sampled history under ``HISTORY`` (column → (n,) array,
+the protocol's units); the table leaves it out and `write_histories` files it, so a threshold
+can be picked again later without re-running the specimen.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import math
+import multiprocessing
+import os
+import traceback
+import warnings
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gbmpp.genesis import DEFAULT_DIAMETER, DEFAULT_HEIGHT, DEFAULT_WIDTH, make_specimen
+from gbmpp.protocols import NAMES, protocol
+from gbmpp.rocks import Rock
+from gbmpp.studies.tables import HISTORY
+
+try:  # optional: gbmpp[cluster]
+    import distributed
+except ImportError:  # pragma: no cover - the test extras install it
+    distributed = None  # type: ignore[assignment]
+
+TESTS = NAMES
+
+
+@dataclass(frozen=True)
+class Task:
+    """One specimen and one test. ``rock`` is a Rock.to_dict() table (a task must pickle and
+    travel to a Dask worker); ``size`` holds width/height (m) or diameter (m); ``params`` the
+    protocol's keyword arguments; ``labels`` extra columns copied into the row (e.g. the level)."""
+
+    name: str
+    rock: Mapping[str, Any]
+    test: str
+    seed: int
+    size: Mapping[str, float] = field(default_factory=dict)
+    params: Mapping[str, Any] = field(default_factory=dict)
+    labels: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if self.test not in TESTS:
+            raise ValueError(f"test = {self.test!r} is not allowed: use one of {TESTS}")
+
+
+def result_row(
+    task: Task, summary: Mapping[str, Any], history: Mapping[str, np.ndarray]
+) -> dict[str, Any]:
+    """The table row of a finished test: thresholds, moduli, strengths and crack counts (at the
+    end and at peak, by family and mode), the specimen's realised H."""
+    th = summary.get("thresholds", {})
+    peak = int(th.get("peak_index", 0))
+
+    def at_peak(*cols: str) -> float:  # the sum of history columns at the peak's sample
+        return sum(
+            float(history[c][peak]) if len(history.get(c, ())) > peak else math.nan for c in cols
+        )
+
+    return {
+        "name": task.name,
+        "test": task.test,
+        "seed": task.seed,
+        **dict(task.labels),
+        "status": "ok",
+        "error": "",
+        "n_particles": summary["n_particles"],
+        "n_grains": summary["n_grains"],
+        "n_bonds": summary["n_bonds"],
+        "n_joints": summary["n_joints"],
+        "H": summary["heterogeneity_index"],
+        "mean_grain_size_m": summary["mean_grain_size_m"],
+        "peak_stress_pa": summary["peak_stress_pa"],
+        "youngs_modulus_pa": summary.get("youngs_modulus_pa", math.nan),
+        "poisson_ratio": summary.get("poisson_ratio", math.nan),
+        "ci_lsr_pa": th.get("ci_lsr", math.nan),
+        "ci_lsr_area_pa": th.get("ci_lsr_area", math.nan),
+        "ci_cvs_pa": th.get("ci_cvs", math.nan),
+        "ci_crack_fraction_pa": th.get("ci_crack_fraction", math.nan),
+        "cd_pa": th.get("cd_volumetric", math.nan),
+        "cd_axisymmetric_pa": th.get("cd_axisymmetric", math.nan),
+        "tensile_strength_pa": summary.get("tensile_strength_pa", math.nan),
+        "max_stress_pa": summary.get("max_stress_pa", summary["peak_stress_pa"]),
+        "cracks_total": summary["cracks"]["total"],
+        "cracks_intragrain": summary["cracks"]["intragrain"],
+        "cracks_grain_boundary": summary["cracks"]["grain_boundary"],
+        "cracks_tensile": summary["cracks"]["tensile"],
+        "cracks_shear": summary["cracks"]["shear"],
+        "cracks_at_peak_intragrain": at_peak("cracks_pb_tension", "cracks_pb_shear"),
+        "cracks_at_peak_grain_boundary": at_peak("cracks_sj_tension", "cracks_sj_shear"),
+        "cracks_at_peak_tensile": at_peak("cracks_pb_tension", "cracks_sj_tension"),
+        "cracks_at_peak_shear": at_peak("cracks_pb_shear", "cracks_sj_shear"),
+        "steps": summary["steps"],
+        "wall_time_s": summary["wall_time_s"],
+    }
+
+
+def run_task(task: Task, packing_cache: str | None = None, threads: int = 1) -> dict[str, Any]:
+    """Build the task's specimen and run its test (in whichever process calls it)."""
+    rock = Rock.from_dict(task.rock, f"task {task.name} rock")
+    test = protocol(task.test)
+    shape = (
+        {"shape": "disc", "diameter": task.size.get("diameter", DEFAULT_DIAMETER)}
+        if (test.shape == "disc")
+        else {
+            "width": task.size.get("width", DEFAULT_WIDTH),
+            "height": task.size.get("height", DEFAULT_HEIGHT),
+        }
+    )
+    spec = make_specimen(
+        rock, seed=task.seed, threads=threads, packing_cache=packing_cache, **shape
+    )
+    run = test.run
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the quasi-static notes are in the summary
+        res = run(spec, **dict(task.params))
+    row = result_row(task, res.summary, res.history)
+    row[HISTORY] = {k: np.asarray(v, dtype=float) for k, v in res.history.items()}
+    return row
+
+
+def failed_row(task: Task, error: str) -> dict[str, Any]:
+    return {
+        "name": task.name,
+        "test": task.test,
+        "seed": task.seed,
+        **dict(task.labels),
+        "status": "failed",
+        "error": error,
+    }
+
+
+def _describe(err: BaseException) -> str:
+    last = traceback.format_exception_only(type(err), err)[-1].strip()
+    return last.replace("\n", " ")
+
+
+Runner = Callable[[Task, str | None, int], dict[str, Any]]
+
+
+def run_local(
+    tasks: Sequence[Task],
+    *,
+    workers: int | None = None,
+    threads: int = 1,
+    retries: int = 1,
+    packing_cache: str | Path | None = None,
+    on_done: Callable[[int, dict[str, Any]], None] | None = None,
+    runner: Runner = run_task,
+) -> list[dict[str, Any]]:
+    """Run the tasks in a pool of `workers` processes (default: cores // threads), each task on
+    `threads` OpenMP threads. Rows come back in task order; `on_done(index, row)` is called as
+    each one finishes (progress, logs)."""
+    cache = None if packing_cache is None else str(packing_cache)
+    workers = workers or max(1, (os.cpu_count() or 1) // max(1, threads))
+    rows: list[dict[str, Any] | None] = [None] * len(tasks)
+    tries = [0] * len(tasks)
+
+    def finish(k: int, row: dict[str, Any]) -> None:
+        rows[k] = row
+        if on_done is not None:
+            on_done(k, row)
+
+    # spawn, not fork: a forked child of a process that has run OpenMP threads can deadlock
+    ctx = multiprocessing.get_context("spawn")
+    todo = list(range(len(tasks)))
+    while todo:  # a worker that dies (killed, out of memory) breaks the pool: start another
+        with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+            pending = {pool.submit(runner, tasks[k], cache, threads): k for k in todo}
+            todo = []
+            while pending:
+                done, _ = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
+                for fut in done:
+                    k = pending.pop(fut)
+                    error: BaseException
+                    try:
+                        row = fut.result()
+                    except cf.process.BrokenProcessPool as err:
+                        broken, error = True, err
+                    except Exception as err:  # noqa: BLE001 - any failure is the task's row
+                        broken, error = False, err
+                    else:
+                        finish(k, row)  # outside the try: a failing callback is not the task's
+                        continue
+                    tries[k] += 1
+                    if tries[k] > retries:
+                        finish(
+                            k, failed_row(tasks[k], f"{_describe(error)} (after {tries[k]} tries)")
+                        )
+                    elif broken:
+                        todo.append(k)
+                    else:
+                        pending[pool.submit(runner, tasks[k], cache, threads)] = k
+    return [r for r in rows if r is not None]
+
+
+def run_dask(
+    tasks: Sequence[Task],
+    address: str,
+    *,
+    threads: int = 1,
+    retries: int = 1,
+    packing_cache: str | Path | None = None,
+    on_done: Callable[[int, dict[str, Any]], None] | None = None,
+    runner: Runner = run_task,
+) -> list[dict[str, Any]]:
+    """Run the tasks on the Dask distributed scheduler at `address` (e.g. tcp://host:8786), one
+    task per specimen, Dask retrying a failed task `retries` times. The packing cache must be a
+    folder every worker can reach (a shared file system), or None."""
+    if distributed is None:
+        raise ValueError(
+            "a scheduler address needs the dask distributed package: pip install 'gbmpp[cluster]'"
+        ) from None
+    cache = None if packing_cache is None else str(packing_cache)
+    rows: list[dict[str, Any] | None] = [None] * len(tasks)
+    with distributed.Client(address, timeout="30s") as client:
+        futures = {
+            client.submit(
+                runner, t, cache, threads, key=f"gbmpp-{k}-{t.name}", retries=retries, pure=False
+            ): k
+            for k, t in enumerate(tasks)
+        }
+        for fut in distributed.as_completed(list(futures)):
+            k = futures[fut]
+            try:
+                row = fut.result()
+            except Exception as err:  # noqa: BLE001 - reported in its row, never dropped
+                row = failed_row(tasks[k], f"{_describe(err)} (after {retries + 1} tries)")
+            rows[k] = row
+            if on_done is not None:
+                on_done(k, row)
+    return [r for r in rows if r is not None]
+
+
+def run_tasks(
+    tasks: Sequence[Task], *, scheduler: str | None = None, **kw: Any
+) -> list[dict[str, Any]]:
+    """A local pool, or the Dask cluster at `scheduler` when one is given (which sizes itself:
+    `workers` is then ignored)."""
+    if scheduler:
+        kw.pop("workers", None)
+        return run_dask(tasks, scheduler, **kw)
+    return run_local(tasks, **kw)

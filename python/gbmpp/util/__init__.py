@@ -1,0 +1,1 @@
+"""Helpers every layer may use: value checks and configuration files."""

@@ -1,0 +1,113 @@
+"""The PNG report of a compression test: stress–strain with σci, σcd, σc marked; volumetric
+strain; cracks against strain by family and mode; the crack map over the grains."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+from matplotlib.collections import PolyCollection
+from matplotlib.figure import Figure
+
+from gbmpp.genesis import Specimen
+
+
+class Result(Protocol):
+    """What a report reads of a test result (gbmpp.io.results.TestResult is one)."""
+
+    summary: dict[str, Any]
+    history: dict[str, np.ndarray]
+    cracks: dict[str, np.ndarray]
+    specimen: Specimen | None
+
+
+def plot_report(res: Result, path: str | Path, dpi: int = 150) -> Path:
+    """Write report_figure(res) as a PNG."""
+    path = Path(path)
+    report_figure(res).savefig(path, dpi=dpi)
+    return path
+
+
+def report_figure(res: Result) -> Figure:
+    """Four panels: stress against strains with the thresholds, the volumetric strain, cracks
+    by family and mode against strain, the crack map over the grains."""
+    h, s = res.history, res.summary
+    th = s["thresholds"]
+    ea, el, ev = h["axial_strain"] * 1e3, h["lateral_strain"] * 1e3, h["volumetric_strain"] * 1e3
+    sig = h["axial_stress"] / 1e6
+    fig = Figure(figsize=(11, 8.5))
+    ax = fig.subplots(2, 2)
+    a = ax[0, 0]
+    a.plot(ea, sig, "k-", label="axial ε_a")
+    a.plot(el, sig, "b-", label="lateral ε_l")
+    a.plot(ev, sig, "g-", label="volumetric ε_v")
+    for key, colour, name in (
+        ("ci_lsr", "tab:orange", "σci (LSR)"),
+        ("ci_cvs", "tab:purple", "σci (CVS)"),
+        ("ci_crack_fraction", "tab:brown", "σci (1 % cracks)"),
+        ("cd_volumetric", "tab:red", "σcd (ε_a + ε_l)"),
+        ("cd_axisymmetric", "tab:pink", "σcd (ε_a + 2ε_l)"),
+        ("peak_stress", "k", "σc"),
+    ):
+        v = th.get(key)
+        if v is not None and np.isfinite(v):
+            a.axhline(v / 1e6, color=colour, lw=0.8, ls="--", label=f"{name} {v / 1e6:.0f} MPa")
+    a.set_xlabel("strain [10⁻³]")
+    a.set_ylabel("axial stress σ1 [MPa]")
+    if "E" in th:
+        a.set_title(
+            f"{s['rock']} {s['test']}: σc {th['peak_stress'] / 1e6:.1f} MPa, "
+            f"E {th['E'] / 1e9:.1f} GPa, ν {th['nu']:.3f}",
+            fontsize=9,
+        )
+    else:
+        a.set_title(
+            f"{s['rock']} {s['test']}: {th['peak_stress'] / 1e6:.2f} MPa at peak", fontsize=9
+        )
+    a.legend(fontsize=7)
+    a = ax[0, 1]
+    a.plot(ea, ev, "g-")
+    a.set_xlabel("axial strain [10⁻³]")
+    a.set_ylabel("volumetric strain ε_a + ε_l [10⁻³]")
+    a.set_title("volumetric strain (reversal = σcd)", fontsize=9)
+    a = ax[1, 0]
+    for key, label in (
+        ("cracks_pb_tension", "parallel bond, tension"),
+        ("cracks_pb_shear", "parallel bond, shear"),
+        ("cracks_sj_tension", "smooth joint, tension"),
+        ("cracks_sj_shear", "smooth joint, shear"),
+    ):
+        a.plot(ea, h[key], label=label)
+    a.plot(ea, h["cracks"], "k-", lw=1.5, label="total")
+    a.set_xlabel("axial strain [10⁻³]")
+    a.set_ylabel("cracks")
+    a.legend(fontsize=7)
+    a.set_title("cracks by family and mode", fontsize=9)
+    a = ax[1, 1]
+    spec = res.specimen
+    if spec is not None:
+        colours = [spec.rock.minerals[k].color for k in spec.grains.mineral]
+        a.add_collection(
+            PolyCollection(
+                [p * 1e3 for p in spec.grains.polygons],
+                facecolors=colours,
+                edgecolors="0.4",
+                linewidths=0.2,
+                alpha=0.5,
+            )
+        )
+        a.set_xlim(0, spec.outline.width * 1e3)
+        a.set_ylim(0, spec.outline.height * 1e3)
+    c = res.cracks
+    if len(c["x"]):
+        for fam, colour, label in ((0, "tab:red", "intragrain"), (1, "tab:blue", "boundary")):
+            sel = c["family"] == fam
+            a.scatter(c["x"][sel] * 1e3, c["y"][sel] * 1e3, s=2, c=colour, label=label)
+        a.legend(fontsize=7, loc="upper right")
+    a.set_aspect("equal")
+    a.set_xlabel("x [mm]")
+    a.set_ylabel("y [mm]")
+    a.set_title(f"crack map: {s['cracks']['total']} cracks", fontsize=9)
+    fig.tight_layout()
+    return fig
