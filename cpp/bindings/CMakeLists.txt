@@ -1,6 +1,10 @@
 pybind11_add_module(_core MODULE
   module.cpp
-  export_simulation.cpp
+  export_particles.cpp
+  export_walls.cpp
+  export_links.cpp
+  export_run.cpp
+  export_models.cpp
   export_io.cpp
 )
 target_link_libraries(_core PRIVATE gbm_core)

@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "bind_util.hpp"
 #include "contents.hpp"
 #include "gbm/core/errors.hpp"
 #include "gbm/io/hdf5_file.hpp"
@@ -67,7 +68,7 @@ py::tuple to_python(const gbm::io::FileContents& c, const std::string& skip) {
 
 }  // namespace gbm_py
 
-void export_io(py::module_& m) {
+void gbm_py::export_io(py::module_& m) {
   m.def(
       "h5_write",
       [](const std::string& path, const py::dict& datasets, const py::dict& attributes) {

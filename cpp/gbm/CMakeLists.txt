@@ -1,13 +1,23 @@
 # The engine: Python-free, linked alone by the C++ tests and by the extension.
 add_library(gbm_core STATIC
   core/state.cpp
+  core/morton.cpp
   contacts/neighbor_list.cpp
   integrate/timestep.cpp
-  simulation.cpp
-  simulation_bonds.cpp
-  simulation_joints.cpp
-  simulation_state.cpp
+  integrate/verlet.cpp
+  forces/linear_contacts.cpp
+  forces/parallel_bonds.cpp
+  forces/smooth_joints.cpp
+  forces/gather.cpp
+  forces/walls.cpp
+  lists/rebuild.cpp
+  lists/link_rows.cpp
+  links/install.cpp
   io/hdf5_file.cpp
+  io/checkpoint.cpp
+  io/checkpoint_v1.cpp
+  simulation.cpp
+  simulation_run.cpp
 )
 target_include_directories(gbm_core PUBLIC ${PROJECT_SOURCE_DIR}/cpp)
 target_link_libraries(gbm_core PUBLIC Eigen3::Eigen HDF5::HDF5)

@@ -53,22 +53,22 @@ inline void relaxed_box_packing(Simulation& sim, const LinearParams& lin, Real v
   sim.set_skin(0.5);
   sim.run(3000);
   // rattlers (fewer than 3 loaded contacts) would fly around undamped: remove them, relax again
-  std::vector<int> loaded(sim.particles.size(), 0);
+  std::vector<int> loaded(sim.state.particles.size(), 0);
   const auto& C = sim.contacts();
   for (Index c = 0; c < C.size(); ++c)
     if (C.fn[c] > 0.0) ++loaded[C.i[c]], ++loaded[C.j[c]];
   for (const auto& wc : sim.wall_contacts().p) ++loaded[wc];  // candidates, a bound
-  std::vector<std::uint8_t> drop(sim.particles.size());
-  for (Index k = 0; k < sim.particles.size(); ++k) drop[k] = loaded[k] < 3;
-  sim.particles.remove(drop);
+  std::vector<std::uint8_t> drop(sim.state.particles.size());
+  for (Index k = 0; k < sim.state.particles.size(); ++k) drop[k] = loaded[k] < 3;
+  sim.state.particles.remove(drop);
   sim.invalidate_lists();
   sim.run(3000);
   sim.set_damping(0.0);
   std::mt19937_64 rng(seed);
   std::normal_distribution<Real> nv(0.0, 1.0);
-  for (Index k = 0; k < sim.particles.size(); ++k) {
-    sim.particles.vel.row(k) = Vec2(nv(rng), nv(rng)).transpose() * v;
-    sim.particles.spin[k] = 0.0;
+  for (Index k = 0; k < sim.state.particles.size(); ++k) {
+    sim.state.particles.vel.row(k) = Vec2(nv(rng), nv(rng)).transpose() * v;
+    sim.state.particles.spin[k] = 0.0;
   }
   sim.invalidate_forces();
   sim.refresh();

@@ -26,9 +26,9 @@ TEST(BondedDynamics, UndampedLatticeHasNoSecularEnergyDrift) {
                          std::vector<Real>(a.size(), 1.0));
   std::mt19937_64 rng(4);
   std::normal_distribution<Real> nv(0.0, 1e-3);
-  for (Index k = 0; k < sim.particles.size(); ++k) {
-    sim.particles.vel.row(k) = Vec2(nv(rng), nv(rng)).transpose();
-    sim.particles.spin[k] = nv(rng);
+  for (Index k = 0; k < sim.state.particles.size(); ++k) {
+    sim.state.particles.vel.row(k) = Vec2(nv(rng), nv(rng)).transpose();
+    sim.state.particles.spin[k] = nv(rng);
   }
   sim.set_skin(0.5);
   sim.refresh();

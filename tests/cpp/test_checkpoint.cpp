@@ -20,10 +20,10 @@ void breaking_scene(Simulation& sim) {
   sim.set_linear(test::linear(1e8, 4e7, 0.5));
   test::grid_packing(sim, 10, 10, 2.0, 0.98, 1.02, 0.01, 7);
   test::box_walls(sim, -1.0, 19.0, -1.0, 19.0);
-  sim.walls[3].velocity = Vec2(0.0, -0.5);
-  sim.walls[1].servo = true;
-  sim.walls[1].servo_force = 1e6;
-  sim.walls[1].servo_vmax = 0.2;
+  sim.state.walls[3].velocity = Vec2(0.0, -0.5);
+  sim.state.walls[1].servo = true;
+  sim.state.walls[1].servo_force = 1e6;
+  sim.state.walls[1].servo_vmax = 0.2;
   std::vector<Tag> a, b;
   sim.pairs_within_gap(0.2, a, b);
   std::vector<Tag> ba, bb, ja, jb;
@@ -35,8 +35,8 @@ void breaking_scene(Simulation& sim) {
   JointParams jp{1e8, 4e7, 0.5, 0.05, 1e6, 2e6, 0.5};
   std::vector<Vec2> normal;
   for (std::size_t k = 0; k < ja.size(); ++k) {
-    const Vec2 d = (sim.particles.pos.row(sim.particles.index_of(jb[k])) -
-                    sim.particles.pos.row(sim.particles.index_of(ja[k])))
+    const Vec2 d = (sim.state.particles.pos.row(sim.state.particles.index_of(jb[k])) -
+                    sim.state.particles.pos.row(sim.state.particles.index_of(ja[k])))
                        .transpose();
     normal.push_back(Vec2(d.x() + 0.2 * d.y(), d.y() - 0.2 * d.x()).normalized());
   }
@@ -46,18 +46,18 @@ void breaking_scene(Simulation& sim) {
 }
 
 void expect_same(const Simulation& x, const Simulation& y) {
-  ASSERT_EQ(x.particles.size(), y.particles.size());
+  ASSERT_EQ(x.particles().size(), y.particles().size());
   EXPECT_EQ(x.step(), y.step());
   EXPECT_EQ(x.time(), y.time());
-  for (Index k = 0; k < x.particles.size(); ++k) {
+  for (Index k = 0; k < x.particles().size(); ++k) {
     for (int a = 0; a < 2; ++a) {
-      ASSERT_EQ(x.particles.pos(k, a), y.particles.pos(k, a)) << "row " << k;
-      ASSERT_EQ(x.particles.vel(k, a), y.particles.vel(k, a)) << "row " << k;
-      ASSERT_EQ(x.particles.force(k, a), y.particles.force(k, a)) << "row " << k;
+      ASSERT_EQ(x.particles().pos(k, a), y.particles().pos(k, a)) << "row " << k;
+      ASSERT_EQ(x.particles().vel(k, a), y.particles().vel(k, a)) << "row " << k;
+      ASSERT_EQ(x.particles().force(k, a), y.particles().force(k, a)) << "row " << k;
     }
-    ASSERT_EQ(x.particles.spin[k], y.particles.spin[k]);
-    ASSERT_EQ(x.particles.rot[k], y.particles.rot[k]);
-    ASSERT_EQ(x.particles.moment[k], y.particles.moment[k]);
+    ASSERT_EQ(x.particles().spin[k], y.particles().spin[k]);
+    ASSERT_EQ(x.particles().rot[k], y.particles().rot[k]);
+    ASSERT_EQ(x.particles().moment[k], y.particles().moment[k]);
   }
   ASSERT_EQ(x.bonds().size(), y.bonds().size());
   for (Index b = 0; b < x.bonds().size(); ++b) ASSERT_EQ(x.bonds().fn[b], y.bonds().fn[b]);
@@ -72,11 +72,11 @@ void expect_same(const Simulation& x, const Simulation& y) {
     EXPECT_EQ(x.cracks()[k].step, y.cracks()[k].step);
     EXPECT_EQ(x.cracks()[k].x, y.cracks()[k].x);
   }
-  ASSERT_EQ(x.walls.size(), y.walls.size());
-  for (std::size_t w = 0; w < x.walls.size(); ++w) {
-    EXPECT_EQ(x.walls[w].point, y.walls[w].point);
-    EXPECT_EQ(x.walls[w].velocity, y.walls[w].velocity);
-    EXPECT_EQ(x.walls[w].force, y.walls[w].force);
+  ASSERT_EQ(x.walls().size(), y.walls().size());
+  for (std::size_t w = 0; w < x.walls().size(); ++w) {
+    EXPECT_EQ(x.walls()[w].point, y.walls()[w].point);
+    EXPECT_EQ(x.walls()[w].velocity, y.walls()[w].velocity);
+    EXPECT_EQ(x.walls()[w].force, y.walls()[w].force);
   }
   EXPECT_EQ(x.energy().dissipated_damping, y.energy().dissipated_damping);
   EXPECT_EQ(x.energy().dissipated_bond, y.energy().dissipated_bond);
@@ -113,8 +113,8 @@ TEST(Checkpoint, DamagedStateIsRefusedAndLeavesTheSimulationAsItWas) {
   src.save_state(c, "engine/");
   Simulation dst;
   breaking_scene(dst);
-  const Real x0 = dst.particles.pos(0, 0);
-  const auto n0 = dst.particles.size();
+  const Real x0 = dst.particles().pos(0, 0);
+  const auto n0 = dst.particles().size();
 
   io::FileContents missing = c;
   missing.datasets.erase("engine/bonds/fn");
@@ -130,20 +130,20 @@ TEST(Checkpoint, DamagedStateIsRefusedAndLeavesTheSimulationAsItWas) {
   }
 
   io::FileContents bad_shape = c;
-  bad_shape.datasets["engine/particles/vel"].shape = {5, 2};
-  bad_shape.datasets["engine/particles/vel"].f64.resize(10);
+  bad_shape.datasets["engine/particles/velocities"].shape = {5, 2};
+  bad_shape.datasets["engine/particles/velocities"].f64.resize(10);
   EXPECT_THROW(dst.load_state(bad_shape, "engine/"), InputError);
 
   io::FileContents bad_tag = c;
-  bad_tag.datasets["engine/scalars/int"].i64[5] += 5;  // next tag beyond the rtag table
+  bad_tag.datasets["engine/particles/next_tag"].i64[0] += 5;  // next tag beyond the rtag table
   EXPECT_THROW(dst.load_state(bad_tag, "engine/"), InputError);
 
   io::FileContents bad_model = c;
-  bad_model.datasets["engine/model/real"].f64[3] = 1.5;  // damping outside [0, 1)
+  bad_model.datasets["engine/model/damping"].f64[0] = 1.5;  // damping outside [0, 1)
   EXPECT_THROW(dst.load_state(bad_model, "engine/"), InputError);
 
-  EXPECT_EQ(dst.particles.size(), n0);
-  EXPECT_EQ(dst.particles.pos(0, 0), x0);
+  EXPECT_EQ(dst.particles().size(), n0);
+  EXPECT_EQ(dst.particles().pos(0, 0), x0);
 }
 
 }  // namespace

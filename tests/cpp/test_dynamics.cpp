@@ -63,9 +63,9 @@ TEST(Dynamics, HeadOnCollisionDuration) {
   Vec2Array p(2, 2);
   p << 0.0, 0.0, 2.0 * R + 1e-5, 0.0;
   sim.add_discs(p, RealArray::Constant(2, R), RealArray::Constant(2, rho));
-  sim.particles.vel(0, 0) = v0;
-  sim.particles.vel(1, 0) = -v0;
-  const Real m = sim.particles.mass[0];
+  sim.state.particles.vel(0, 0) = v0;
+  sim.state.particles.vel(1, 0) = -v0;
+  const Real m = sim.state.particles.mass[0];
   const Real expected = kPi * std::sqrt(0.5 * m / kn);  // m_eff = m/2
   sim.set_timestep(expected / 400.0);
   int in_contact = 0;
@@ -73,13 +73,13 @@ TEST(Dynamics, HeadOnCollisionDuration) {
   for (int s = 0; s < 2000; ++s) {
     sim.run(1);
     if (sim.contacts().size() > 0 && sim.contacts().fn[0] > 0.0) ++in_contact;
-    vmax_before = std::max(vmax_before, std::abs(sim.particles.vel(0, 0)));
+    vmax_before = std::max(vmax_before, std::abs(sim.state.particles.vel(0, 0)));
   }
   const Real duration = in_contact * expected / 400.0;
   EXPECT_NEAR(duration / expected, 1.0, 0.01);
   // elastic: the discs separate with the approach speed reversed
-  EXPECT_NEAR(sim.particles.vel(0, 0), -v0, 1e-3 * v0);
-  EXPECT_NEAR(sim.particles.vel(1, 0), v0, 1e-3 * v0);
+  EXPECT_NEAR(sim.state.particles.vel(0, 0), -v0, 1e-3 * v0);
+  EXPECT_NEAR(sim.state.particles.vel(1, 0), v0, 1e-3 * v0);
 }
 
 TEST(Dynamics, UndampedPackingHasNoSecularEnergyDrift) {
@@ -113,13 +113,13 @@ TEST(Dynamics, MomentumIsConservedToRoundOff) {
   test::grid_packing(sim, 15, 15, 1.9, 0.9, 1.1, 0.1, 33);
   std::mt19937_64 rng(1);
   std::normal_distribution<Real> nv(0.0, 0.3);
-  for (Index k = 0; k < sim.particles.size(); ++k) {
-    sim.particles.vel.row(k) = Vec2(nv(rng), nv(rng)).transpose();
-    sim.particles.spin[k] = nv(rng);
+  for (Index k = 0; k < sim.state.particles.size(); ++k) {
+    sim.state.particles.vel.row(k) = Vec2(nv(rng), nv(rng)).transpose();
+    sim.state.particles.spin[k] = nv(rng);
   }
   auto momentum = [&](Real& px, Real& py, Real& L, Real& scale) {
     px = py = L = scale = 0.0;
-    const auto& P = sim.particles;
+    const auto& P = sim.particles();
     for (Index k = 0; k < P.size(); ++k) {
       px += P.mass[k] * P.vel(k, 0);
       py += P.mass[k] * P.vel(k, 1);
@@ -152,9 +152,9 @@ TEST(Dynamics, DiscRestingOnAWallCarriesItsWeight) {
   sim.add_discs(p, RealArray::Constant(1, R), RealArray::Constant(1, 2650.0));
   sim.add_wall(Vec2(0.0, 0.0), Vec2(0.0, 1.0), Vec2::Zero(), 0.5);
   sim.run(200000);
-  const Real m = sim.particles.mass[0];
-  EXPECT_NEAR(sim.walls[0].force.y(), -m * g, 1e-6 * m * g);
-  EXPECT_NEAR(sim.walls[0].force.x(), 0.0, 1e-9 * m * g);
-  EXPECT_NEAR(R - sim.particles.pos(0, 1), m * g / kn, 1e-6 * m * g / kn);  // static overlap
-  EXPECT_NEAR(sim.particles.vel(0, 1), 0.0, 1e-9);
+  const Real m = sim.state.particles.mass[0];
+  EXPECT_NEAR(sim.state.walls[0].force.y(), -m * g, 1e-6 * m * g);
+  EXPECT_NEAR(sim.state.walls[0].force.x(), 0.0, 1e-9 * m * g);
+  EXPECT_NEAR(R - sim.state.particles.pos(0, 1), m * g / kn, 1e-6 * m * g / kn);  // static overlap
+  EXPECT_NEAR(sim.state.particles.vel(0, 1), 0.0, 1e-9);
 }

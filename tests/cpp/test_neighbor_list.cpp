@@ -69,8 +69,8 @@ TEST(NeighborList, SimulationNeverMissesAContactAcrossRebuilds) {
   test::grid_packing(sim, 20, 20, 2.2, 0.9, 1.1, 0.3, 11);
   std::mt19937_64 rng(3);
   std::normal_distribution<Real> nv(0.0, 0.05);
-  for (Index k = 0; k < sim.particles.size(); ++k)
-    sim.particles.vel.row(k) = Vec2(nv(rng), nv(rng)).transpose();
+  for (Index k = 0; k < sim.state.particles.size(); ++k)
+    sim.state.particles.vel.row(k) = Vec2(nv(rng), nv(rng)).transpose();
   sim.set_skin(0.2);
   sim.refresh();
   const auto rebuilds0 = sim.n_rebuilds();
@@ -78,15 +78,17 @@ TEST(NeighborList, SimulationNeverMissesAContactAcrossRebuilds) {
     sim.run(50);
     // every overlapping pair must be in the Verlet list
     std::vector<Index> c, d;
-    brute_force_pairs(sim.particles.pos, sim.particles.radius, 0.0, c, d);
+    brute_force_pairs(sim.state.particles.pos, sim.state.particles.radius, 0.0, c, d);
     const auto listed = as_set(sim.contacts().i, sim.contacts().j);
     for (std::size_t k = 0; k < c.size(); ++k)
       ASSERT_TRUE(listed.count({c[k], d[k]})) << "missed contact " << c[k] << "-" << d[k];
     // and each listed contact carries force exactly when it overlaps
     const auto& C = sim.contacts();
     for (Index k = 0; k < C.size(); ++k) {
-      const Real dist = (sim.particles.pos.row(C.j[k]) - sim.particles.pos.row(C.i[k])).norm();
-      const bool overlap = dist < sim.particles.radius[C.i[k]] + sim.particles.radius[C.j[k]];
+      const Real dist =
+          (sim.state.particles.pos.row(C.j[k]) - sim.state.particles.pos.row(C.i[k])).norm();
+      const bool overlap =
+          dist < sim.state.particles.radius[C.i[k]] + sim.state.particles.radius[C.j[k]];
       ASSERT_EQ(overlap, C.fn[k] > 0.0);
     }
   }
@@ -97,7 +99,8 @@ TEST(NeighborList, ShearHistorySurvivesRebuild) {
   Simulation sim;
   sim.set_linear(test::linear(1e5, 4e4, 0.5));
   test::grid_packing(sim, 10, 10, 1.9, 0.95, 1.05, 0.05, 5);
-  for (Index k = 0; k < sim.particles.size(); ++k) sim.particles.spin[k] = (k % 2 ? 0.01 : -0.01);
+  for (Index k = 0; k < sim.state.particles.size(); ++k)
+    sim.state.particles.spin[k] = (k % 2 ? 0.01 : -0.01);
   sim.run(20);
   std::map<std::uint64_t, Real> before;
   const auto& C = sim.contacts();

@@ -46,8 +46,8 @@ TEST(NoAllocation, SteadySteppingDoesNotAllocate) {
   const std::size_t nj = a.size() - half;
   std::vector<Vec2> normal(nj, Vec2(1.0, 0.0));
   for (std::size_t k = 0; k < nj; ++k) {
-    const Vec2 d = (sim.particles.pos.row(sim.particles.index_of(b[half + k])) -
-                    sim.particles.pos.row(sim.particles.index_of(a[half + k])))
+    const Vec2 d = (sim.state.particles.pos.row(sim.state.particles.index_of(b[half + k])) -
+                    sim.state.particles.pos.row(sim.state.particles.index_of(a[half + k])))
                        .transpose();
     normal[k] = d.normalized();
   }
@@ -57,8 +57,8 @@ TEST(NoAllocation, SteadySteppingDoesNotAllocate) {
                         std::vector<JointParams>(nj, jp), std::vector<Real>(nj, 1.0), normal,
                         std::vector<std::uint8_t>(nj, 1));
   sim.set_skin(0.5);  // the discs vibrate by far less: no rebuild while counting
-  for (Index k = 0; k < sim.particles.size(); ++k)
-    sim.particles.vel.row(k) = Vec2(1e-3 * ((k % 7) - 3), 1e-3 * ((k % 5) - 2)).transpose();
+  for (Index k = 0; k < sim.state.particles.size(); ++k)
+    sim.state.particles.vel.row(k) = Vec2(1e-3 * ((k % 7) - 3), 1e-3 * ((k % 5) - 2)).transpose();
   sim.invalidate_forces();
   const long at_start = g_allocations.load();
   sim.run(200);  // warm-up: lists built, scratch buffers sized, thread pool started

@@ -16,7 +16,7 @@ TEST(Timestep, BoundIsExactForTwoDiscsOnAnAxis) {
   Vec2Array p(2, 2);
   p << 0.0, 0.0, 1.99e-3, 0.0;
   sim.add_discs(p, RealArray::Constant(2, 1e-3), RealArray::Constant(2, 2500.0));
-  const Real m = sim.particles.mass[0];
+  const Real m = sim.state.particles.mass[0];
   // exact: ω² = 2kn/m (reduced mass m/2), Δt_crit = 2/ω
   EXPECT_NEAR(sim.stability_limit(), 2.0 / std::sqrt(2.0 * kn / m), 1e-12);
   EXPECT_NEAR(sim.timestep(), 0.8 * 2.0 / std::sqrt(2.0 * kn / m), 1e-12);
@@ -30,7 +30,7 @@ TEST(Timestep, BoundIsBelowTheTrueLimitWithShear) {
   Vec2Array p(2, 2);
   p << 0.0, 0.0, 1.99e-3, 0.0;
   sim.add_discs(p, RealArray::Constant(2, 1e-3), RealArray::Constant(2, 2500.0));
-  const Real m = sim.particles.mass[0];
+  const Real m = sim.state.particles.mass[0];
   const Real exact = 2.0 / std::sqrt(6.0 * ks / m);
   EXPECT_LE(sim.stability_limit(), exact);
   EXPECT_GT(sim.stability_limit(), 0.8 * exact);  // and not needlessly small
@@ -75,7 +75,7 @@ TEST(Timestep, FarAboveTheLimitMidRunStops) {
   sim.add_discs(p, RealArray::Constant(2, 1e-3), RealArray::Constant(2, 2500.0));
   sim.set_skin(1e-4);
   sim.set_timestep(1e-3);  // nothing in range: no limit applies yet
-  sim.particles.vel(0, 0) = 1.0;
+  sim.state.particles.vel(0, 0) = 1.0;
   EXPECT_THROW(sim.run(10), SimulationError);
   EXPECT_EQ(sim.model.timestep, 0.0);  // back to automatic
 }
@@ -85,7 +85,7 @@ TEST(Timestep, NonFiniteStateStopsTheRunNamingTheParticle) {
   sim.set_linear(test::linear(1e6, 4e5, 0.5));
   test::grid_packing(sim, 4, 4, 2.0, 0.9, 1.0, 0.0, 1);
   sim.run(5);
-  sim.particles.vel(5, 0) = std::numeric_limits<Real>::quiet_NaN();
+  sim.state.particles.vel(5, 0) = std::numeric_limits<Real>::quiet_NaN();
   try {
     sim.run(10);
     FAIL() << "NaN velocity was not detected";

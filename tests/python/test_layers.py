@@ -9,6 +9,7 @@ The import direction between layers is import-linter's contract in pyproject.tom
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
@@ -18,6 +19,7 @@ PACKAGE = ROOT / "python" / "gbmpp"
 SOURCES = sorted(PACKAGE.rglob("*.py"))
 ENGINE = PACKAGE / "engine"
 MAX_MODULE_LINES = 400
+MAX_CPP_FUNCTION_LINES = 80
 
 
 def _tree(path: Path) -> ast.Module:
@@ -68,3 +70,51 @@ def test_only_the_engine_touches_the_core(path):
 def test_modules_are_small(path):
     lines = len(path.read_text(encoding="utf-8").splitlines())
     assert lines <= MAX_MODULE_LINES, f"{_name(path)} has {lines} lines"
+
+
+def _cpp_functions(text: str) -> list[tuple[str, int]]:
+    """(signature line, body lines) of every function body at namespace or class level: a `{`
+    that ends a line closing a `)` (optionally `const`, `noexcept`, `override`, a trailing
+    return type). A lambda inside a body counts towards its function."""
+    lines = text.splitlines()
+    out = []
+    k = 0
+    while k < len(lines):
+        line = lines[k]
+        opens = re.search(
+            r"\)\s*(const)?\s*(noexcept)?\s*(override)?\s*(->\s*[\w:<>]+)?\s*\{$", line
+        )
+        if (
+            opens
+            and not re.match(r"\s*(if|for|while|switch|else|do)\b", line.strip())
+            and "[" not in line.split("(")[0]
+        ):
+            depth, j = 0, k
+            while j < len(lines):
+                depth += lines[j].count("{") - lines[j].count("}")
+                if depth == 0:
+                    break
+                j += 1
+            out.append((line.strip(), j - k - 1))
+            k = j + 1
+            continue
+        k += 1
+    return out
+
+
+CPP_SOURCES = sorted((ROOT / "cpp").rglob("*.[ch]pp"))
+
+
+def test_the_cpp_function_finder_sees_the_step():
+    found = dict(_cpp_functions((ROOT / "cpp/gbm/simulation_run.cpp").read_text()))
+    assert 10 < found["void Simulation::run(std::int64_t n_steps) {"] <= MAX_CPP_FUNCTION_LINES
+
+
+@pytest.mark.parametrize("path", CPP_SOURCES, ids=_name)
+def test_cpp_functions_are_short(path):
+    long = [
+        (sig, n)
+        for sig, n in _cpp_functions(path.read_text(encoding="utf-8"))
+        if n > MAX_CPP_FUNCTION_LINES
+    ]
+    assert not long, f"{_name(path)}: functions over {MAX_CPP_FUNCTION_LINES} lines: {long}"

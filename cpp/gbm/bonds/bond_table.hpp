@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "gbm/core/columns.hpp"
 #include "gbm/core/types.hpp"
 #include "gbm/models/parallel_bond.hpp"
 
@@ -22,32 +23,34 @@ struct BondTable {
   std::vector<Index> adj_start, adj;  ///< CSR: (N + 1) offsets, (2B) entries 2b + side
   Index size() const { return static_cast<Index>(ta.size()); }
 
-  /// Keep the rows where keep[b] != 0 (order preserved).
-  void compact(const std::vector<std::uint8_t>& keep) {
-    std::size_t w = 0;
-    for (std::size_t b = 0; b < ta.size(); ++b) {
-      if (!keep[b]) continue;
-      ta[w] = ta[b];
-      tb[w] = tb[b];
-      i[w] = i[b];
-      j[w] = j[b];
-      params[w] = params[b];
-      section[w] = section[b];
-      fn[w] = fn[b];
-      fs[w] = fs[b];
-      m[w] = m[b];
-      state[w] = state[b];
-      ++w;
-    }
-    for (auto* v : {&ta, &tb}) v->resize(w);
-    for (auto* v : {&i, &j}) v->resize(w);
-    params.resize(w);
-    section.resize(w);
-    for (auto* v : {&fn, &fs, &m}) v->resize(w);
-    state.resize(w);
-    fresh.assign(w, 0);
-    for (auto* v : {&fx, &fy, &mi, &mj, &released}) v->assign(w, 0.0);
-  }
+  /// Keep the rows where keep[b] != 0 (order preserved); the per-step columns start at zero.
+  void compact(const std::vector<std::uint8_t>& keep);
 };
+
+/// f(name, role, t.column...) for each stored column, in the order of the checkpoint. A kept
+/// column survives compaction row by row; a per-step one is zeroed by it.
+template <class F, class... T>
+void visit_bond_columns(F&& f, T&... t) {
+  f("ta", kKept, t.ta...);
+  f("tb", kKept, t.tb...);
+  f("i", kKept, t.i...);
+  f("j", kKept, t.j...);
+  f("params", kKept, t.params...);
+  f("section", kKept, t.section...);
+  f("fn", kKept, t.fn...);
+  f("fs", kKept, t.fs...);
+  f("m", kKept, t.m...);
+  f("state", kKept, t.state...);
+  f("fresh", kPerStep, t.fresh...);
+  f("released", kPerStep, t.released...);
+  f("fx", kPerStep, t.fx...);
+  f("fy", kPerStep, t.fy...);
+  f("mi", kPerStep, t.mi...);
+  f("mj", kPerStep, t.mj...);
+}
+
+inline void BondTable::compact(const std::vector<std::uint8_t>& keep) {
+  compact_columns([](auto&& f, BondTable& t) { visit_bond_columns(f, t); }, *this, keep);
+}
 
 }  // namespace gbm

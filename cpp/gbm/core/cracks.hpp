@@ -7,7 +7,10 @@
 
 namespace gbm {
 
+/// Which kind of link failed: a parallel bond (inside a grain) or a smooth joint (a grain
+/// boundary). The values are the `family` column of the crack log.
 enum CrackFamily : std::uint8_t { kParallelBond = 0, kSmoothJoint = 1 };
+/// How it failed (the `mode` column): tension or shear, as PFC's pb_state and sj_state 1 and 2.
 enum CrackMode : std::uint8_t { kTension = 1, kShear = 2 };
 
 struct CrackEvent {
@@ -21,5 +24,25 @@ struct CrackEvent {
   std::int32_t grain_a = -1, grain_b = -1, mineral_a = -1, mineral_b = -1;
   Real energy = 0.0;  ///< J, strain energy released by the failure
 };
+
+/// The crack log's columns: f(name, e.field...) for each field of one or several events, in the
+/// order of the Python dict and the checkpoint.
+template <class F, class... E>
+void visit_crack_fields(F&& f, E&... e) {
+  f("step", e.step...);
+  f("time", e.time...);
+  f("x", e.x...);
+  f("y", e.y...);
+  f("tag_a", e.tag_a...);
+  f("tag_b", e.tag_b...);
+  f("family", e.family...);
+  f("mode", e.mode...);
+  f("angle", e.angle...);
+  f("grain_a", e.grain_a...);
+  f("grain_b", e.grain_b...);
+  f("mineral_a", e.mineral_a...);
+  f("mineral_b", e.mineral_b...);
+  f("energy", e.energy...);
+}
 
 }  // namespace gbm

@@ -1,6 +1,7 @@
 // Parameters that stay fixed during a run (MuJoCo "model"). PFC parameter names in comments.
 #pragma once
 
+#include "gbm/core/errors.hpp"
 #include "gbm/core/types.hpp"
 
 namespace gbm {
@@ -28,6 +29,62 @@ struct Model {
   bool track_energy = true;     ///< accumulate work and dissipation every step
   LinearParams linear;
 };
+
+/// f(name, m.field...) for every model parameter, in the order of the checkpoint.
+template <class F, class... M>
+void visit_model(F&& f, M&... m) {
+  f("thickness", m.thickness...);
+  f("gravity", m.gravity...);
+  f("damping", m.damping...);
+  f("safety", m.safety...);
+  f("timestep", m.timestep...);
+  f("skin", m.skin...);
+  f("track_energy", m.track_energy...);
+  f("linear/deformability", m.linear.deformability...);
+  f("linear/kn", m.linear.kn...);
+  f("linear/ks", m.linear.ks...);
+  f("linear/emod", m.linear.emod...);
+  f("linear/kratio", m.linear.kratio...);
+  f("linear/fric", m.linear.fric...);
+}
+
+/// The rules on each parameter, shared by its setter and the checkpoint reader (InputError
+/// names the field, the value and what is allowed).
+inline void check_damping(Real alpha) {
+  if (!(alpha >= 0.0 && alpha < 1.0))
+    fail_input("damping = ", alpha, " is not allowed: local damping must lie in [0, 1)");
+}
+
+inline void check_safety(Real s) {
+  if (!(s > 0.0 && s <= 1.0))
+    fail_input("safety = ", s, " is not allowed: the timestep safety factor must lie in (0, 1]");
+}
+
+/// The linear contact parameters a run can use: kn > 0 and ks >= 0, or emod, kratio > 0.
+inline void check_linear(const LinearParams& p) {
+  if (p.deformability) {
+    require_positive("emod", p.emod);
+    require_positive("kratio", p.kratio);
+  } else {
+    require_positive("kn", p.kn);
+    require_non_negative("ks", p.ks);
+  }
+  require_non_negative("fric", p.fric);
+}
+
+/// Every rule of every setter (for a model read from a file). The linear parameters may be
+/// unset (all zero) in a simulation that has not stepped yet.
+inline void check_model(const Model& m) {
+  require_positive("thickness", m.thickness);
+  require_finite("gravity x", m.gravity.x());
+  require_finite("gravity y", m.gravity.y());
+  check_damping(m.damping);
+  check_safety(m.safety);
+  require_non_negative("timestep", m.timestep);
+  require_non_negative("skin", m.skin);
+  for (const Real v : {m.linear.kn, m.linear.ks, m.linear.emod, m.linear.kratio, m.linear.fric})
+    require_non_negative("linear contact parameter", v);
+}
 
 /// Normal and shear stiffness of a disc–disc linear contact (N/m).
 inline void linear_pair_stiffness(const LinearParams& p, Real thickness, Real r1, Real r2, Real& kn,

@@ -8,33 +8,19 @@ namespace gbm {
 
 namespace {
 constexpr Real kPi = 3.14159265358979323846;
-
-template <class A, class Graveyard>
-void resize_rows(A& a, Index n, bool retire, Graveyard& graveyard) {
-  const Index keep = std::min<Index>(n, static_cast<Index>(a.rows()));
-  A fresh(n, a.cols());
-  fresh.topRows(keep) = a.topRows(keep);
-  if (retire) graveyard.push_back(std::move(a));
-  a = std::move(fresh);
-}
 }  // namespace
 
-void ParticleState::resize(Index n) {
-  const bool r = views_exported;
-  resize_rows(pos, n, r, retired_vec2_);
-  resize_rows(vel, n, r, retired_vec2_);
-  resize_rows(force, n, r, retired_vec2_);
-  resize_rows(rot, n, r, retired_real_);
-  resize_rows(spin, n, r, retired_real_);
-  resize_rows(moment, n, r, retired_real_);
-  resize_rows(radius, n, r, retired_real_);
-  resize_rows(density, n, r, retired_real_);
-  resize_rows(mass, n, r, retired_real_);
-  resize_rows(inertia, n, r, retired_real_);
-  resize_rows(tag, n, r, retired_tag_);
-  resize_rows(grain, n, r, retired_int_);
-  resize_rows(mineral, n, r, retired_int_);
-  resize_rows(fixity, n, r, retired_flag_);
+void ParticleState::set_size(Index n) {
+  visit_fields(
+      [this, n](const FieldInfo&, auto& a) {
+        using Array = std::decay_t<decltype(a)>;
+        const Index keep = std::min<Index>(n, static_cast<Index>(a.rows()));
+        Array fresh(n, a.cols());
+        fresh.topRows(keep) = a.topRows(keep);
+        if (views_exported) retired_.push_back(std::make_shared<Array>(std::move(a)));
+        a = std::move(fresh);
+      },
+      *this);
 }
 
 Tag ParticleState::add_discs(const Vec2Array& positions, const RealArray& radii,
@@ -55,7 +41,7 @@ Tag ParticleState::add_discs(const Vec2Array& positions, const RealArray& radii,
   check_masses(radii, densities, thickness);
   if (next_tag + m >= (Tag{1} << 31)) fail_input("too many particles: tags are limited to 2^31");
   const Index n0 = size();
-  resize(n0 + m);
+  set_size(n0 + m);
   const Tag first = next_tag;
   for (Index k = 0; k < m; ++k) {
     const Index r = n0 + k;
@@ -103,26 +89,11 @@ void ParticleState::remove(const std::vector<std::uint8_t>& remove_flag) {
       rtag[tag[r]] = -1;
       continue;
     }
-    if (w != r) {
-      pos.row(w) = pos.row(r);
-      vel.row(w) = vel.row(r);
-      force.row(w) = force.row(r);
-      rot[w] = rot[r];
-      spin[w] = spin[r];
-      moment[w] = moment[r];
-      radius[w] = radius[r];
-      density[w] = density[r];
-      mass[w] = mass[r];
-      inertia[w] = inertia[r];
-      tag[w] = tag[r];
-      grain[w] = grain[r];
-      mineral[w] = mineral[r];
-      fixity[w] = fixity[r];
-    }
+    if (w != r) visit_fields([w, r](const FieldInfo&, auto& a) { a.row(w) = a.row(r); }, *this);
     rtag[tag[w]] = w;
     ++w;
   }
-  resize(w);
+  set_size(w);
 }
 
 void ParticleState::permute(const std::vector<Index>& order) {
@@ -130,24 +101,12 @@ void ParticleState::permute(const std::vector<Index>& order) {
   if (static_cast<Index>(order.size()) != n)
     fail_input("permutation has length ", order.size(), ", expected ", n);
   // in place through a copy: the buffers (and any numpy views of them) stay where they are
-  const auto gather = [&order, n](auto& a) {
-    auto old = a;
-    for (Index r = 0; r < n; ++r) a.row(r) = old.row(order[r]);
-  };
-  gather(pos);
-  gather(vel);
-  gather(force);
-  gather(rot);
-  gather(spin);
-  gather(moment);
-  gather(radius);
-  gather(density);
-  gather(mass);
-  gather(inertia);
-  gather(tag);
-  gather(grain);
-  gather(mineral);
-  gather(fixity);
+  visit_fields(
+      [&order, n](const FieldInfo&, auto& a) {
+        const auto old = a;
+        for (Index r = 0; r < n; ++r) a.row(r) = old.row(order[r]);
+      },
+      *this);
   for (Index r = 0; r < n; ++r) rtag[tag[r]] = r;
 }
 

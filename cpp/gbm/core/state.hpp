@@ -1,6 +1,7 @@
-// SoA particle state (MuJoCo "data"): everything that changes during a run, no parameters.
+// SoA particle state (MuJoCo "data"): everything per disc that changes during a run.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "gbm/core/types.hpp"
@@ -10,6 +11,16 @@ namespace gbm {
 /// Bit flags of ParticleState::fixity. A fixed component keeps its velocity; forces do not act on
 /// it.
 enum Fixity : std::uint8_t { kFixVx = 1, kFixVy = 2, kFixSpin = 4 };
+
+/// What a per-particle array is, for the code that handles every array alike (resize, remove,
+/// permute, checkpoint, the Python views): its one name (the numpy view and the checkpoint
+/// dataset), its unit and whether a caller may write it directly.
+struct FieldInfo {
+  const char* name;  ///< e.g. "positions"
+  const char* unit;  ///< SI unit, "" for none
+  bool writeable;    ///< numpy may write through the view (radius, density, fixity: setters)
+  const char* doc;   ///< one line for the Python docstring
+};
 
 /// Particle arrays, one entry per disc, all of length N. Rows may be re-sorted; `tag` is the stable
 /// identity and `rtag` maps it back to the current row. Units SI; 2D discs of thickness t.
@@ -60,7 +71,7 @@ struct ParticleState {
 
   /// Resize every per-particle array to n rows (kept rows unchanged, new rows uninitialised),
   /// retiring the old buffers if numpy views exist. For restoring a checkpoint.
-  void set_size(Index n) { resize(n); }
+  void set_size(Index n);
 
   /// True while the particle with this tag exists.
   bool contains(Tag t) const {
@@ -68,12 +79,29 @@ struct ParticleState {
   }
 
  private:
-  void resize(Index n);
-  std::vector<Vec2Array> retired_vec2_;
-  std::vector<RealArray> retired_real_;
-  std::vector<TagArray> retired_tag_;
-  std::vector<IntArray> retired_int_;
-  std::vector<FlagArray> retired_flag_;
+  std::vector<std::shared_ptr<void>> retired_;  ///< buffers a stale numpy view may still reach
 };
+
+/// The field table: calls f(info, p.array...) for each of the 14 per-particle arrays, in one
+/// fixed order, over one or several states at once (f(info, a.pos, b.pos) for two). Every
+/// operation on "all the arrays" goes through here, so a new array is one line.
+template <class F, class... P>
+void visit_fields(F&& f, P&... p) {
+  f(FieldInfo{"positions", "m", true, "(N, 2) m, centre positions"}, p.pos...);
+  f(FieldInfo{"velocities", "m/s", true, "(N, 2) m/s, velocities at t - dt/2"}, p.vel...);
+  f(FieldInfo{"forces", "N", false, "(N, 2) N, resultant forces at t"}, p.force...);
+  f(FieldInfo{"rotations", "rad", true, "(N,) rad, rotation angles"}, p.rot...);
+  f(FieldInfo{"spins", "rad/s", true, "(N,) rad/s, angular velocities at t - dt/2"}, p.spin...);
+  f(FieldInfo{"moments", "N m", false, "(N,) N m, resultant moments at t"}, p.moment...);
+  f(FieldInfo{"radii", "m", false, "(N,) m, radii (set_radii changes them)"}, p.radius...);
+  f(FieldInfo{"densities", "kg/m^3", false, "(N,) kg/m^3, densities (set_density)"}, p.density...);
+  f(FieldInfo{"masses", "kg", false, "(N,) kg, masses"}, p.mass...);
+  f(FieldInfo{"inertias", "kg m^2", false, "(N,) kg m^2, moments of inertia"}, p.inertia...);
+  f(FieldInfo{"tags", "", false, "(N,) int64, stable particle tags"}, p.tag...);
+  f(FieldInfo{"grains", "", true, "(N,) int32, grain id, -1 for none"}, p.grain...);
+  f(FieldInfo{"minerals", "", true, "(N,) int32, mineral id, -1 for none"}, p.mineral...);
+  f(FieldInfo{"fixity", "", false, "(N,) uint8, bits 1: fix vx, 2: fix vy, 4: fix spin"},
+    p.fixity...);
+}
 
 }  // namespace gbm

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "gbm/core/columns.hpp"
 #include "gbm/core/types.hpp"
 #include "gbm/models/smooth_joint.hpp"
 
@@ -25,37 +26,35 @@ struct JointTable {
   std::vector<std::uint64_t> sorted_keys;  ///< (J) ascending, to keep joint pairs off the contacts
   Index size() const { return static_cast<Index>(ta.size()); }
 
-  /// Keep the rows where keep[q] != 0 (order preserved).
-  void compact(const std::vector<std::uint8_t>& keep) {
-    std::size_t w = 0;
-    for (std::size_t q = 0; q < ta.size(); ++q) {
-      if (!keep[q]) continue;
-      ta[w] = ta[q];
-      tb[w] = tb[q];
-      i[w] = i[q];
-      j[w] = j[q];
-      key[w] = key[q];
-      params[w] = params[q];
-      area[w] = area[q];
-      nx[w] = nx[q];
-      ny[w] = ny[q];
-      vars[w] = vars[q];
-      slip[w] = slip[q];
-      fresh[w] = fresh[q];
-      released[w] = released[q];
-      ++w;
-    }
-    for (auto* v : {&ta, &tb}) v->resize(w);
-    for (auto* v : {&i, &j}) v->resize(w);
-    key.resize(w);
-    params.resize(w);
-    for (auto* v : {&area, &nx, &ny}) v->resize(w);
-    vars.resize(w);
-    slip.resize(w);
-    fresh.resize(w);
-    released.resize(w);
-    for (auto* v : {&fx, &fy, &mi, &mj}) v->assign(w, 0.0);
-  }
+  /// Keep the rows where keep[q] != 0 (order preserved); the forces start at zero.
+  void compact(const std::vector<std::uint8_t>& keep);
 };
+
+/// f(name, role, t.column...) for each stored column, in the order of the checkpoint (the
+/// adjacency and sorted_keys are derived).
+template <class F, class... T>
+void visit_joint_columns(F&& f, T&... t) {
+  f("ta", kKept, t.ta...);
+  f("tb", kKept, t.tb...);
+  f("i", kKept, t.i...);
+  f("j", kKept, t.j...);
+  f("key", kKept, t.key...);
+  f("params", kKept, t.params...);
+  f("area", kKept, t.area...);
+  f("nx", kKept, t.nx...);
+  f("ny", kKept, t.ny...);
+  f("vars", kKept, t.vars...);
+  f("slip", kKept, t.slip...);
+  f("fresh", kKept, t.fresh...);
+  f("released", kKept, t.released...);
+  f("fx", kPerStep, t.fx...);
+  f("fy", kPerStep, t.fy...);
+  f("mi", kPerStep, t.mi...);
+  f("mj", kPerStep, t.mj...);
+}
+
+inline void JointTable::compact(const std::vector<std::uint8_t>& keep) {
+  compact_columns([](auto&& f, JointTable& t) { visit_joint_columns(f, t); }, *this, keep);
+}
 
 }  // namespace gbm

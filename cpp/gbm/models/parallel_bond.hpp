@@ -31,6 +31,24 @@ struct BondSection {
   }
 };
 
+/// f(name, p.field...) for each bond parameter (checkpoint columns, in PFC's names).
+template <class F, class... P>
+void visit_bond_params(F&& f, P&... p) {
+  f("pb_kn", p.kn...);
+  f("pb_ks", p.ks...);
+  f("pb_ten", p.ten...);
+  f("pb_coh", p.coh...);
+  f("tan_pb_fa", p.tan_fa...);
+  f("pb_mcf", p.mcf...);
+}
+
+template <class F, class... S>
+void visit_bond_section(F&& f, S&... s) {
+  f("radius", s.radius...);
+  f("area", s.area...);
+  f("inertia", s.inertia...);
+}
+
 /// PFC pb_state codes.
 enum BondState : std::uint8_t { kBrokeTension = 1, kBrokeShear = 2, kBonded = 3 };
 

@@ -37,6 +37,27 @@ struct JointVars {
   std::uint8_t state = kJointBonded;
 };
 
+/// f(name, p.field...) for each joint parameter (checkpoint columns, in PFC's names).
+template <class F, class... P>
+void visit_joint_params(F&& f, P&... p) {
+  f("sj_kn", p.kn...);
+  f("sj_ks", p.ks...);
+  f("sj_fric", p.fric...);
+  f("tan_sj_da", p.tan_da...);
+  f("sj_ten", p.ten...);
+  f("sj_coh", p.coh...);
+  f("tan_sj_fa", p.tan_fa...);
+}
+
+template <class F, class... V>
+void visit_joint_vars(F&& f, V&... v) {
+  f("un", v.un...);
+  f("dilation", v.dil...);
+  f("fn", v.fn...);
+  f("fs", v.fs...);
+  f("state", v.state...);
+}
+
 struct JointUpdate {
   JointVars v;                  ///< after the update
   bool failed = false;          ///< the bond broke in this update (state tells the mode)

@@ -25,4 +25,21 @@ struct Wall {
   Real servo_vmax = 0.0;   ///< m/s, speed cap (also the approach speed with no contact)
 };
 
+/// f(name, w.field...) for every field of one or several walls, in the order of the checkpoint.
+template <class F, class... W>
+void visit_wall_fields(F&& f, W&... w) {
+  f("point", w.point...);
+  f("normal", w.normal...);
+  f("velocity", w.velocity...);
+  f("fric", w.fric...);
+  f("force", w.force...);
+  f("contact_stiffness", w.contact_stiffness...);
+  f("n_active", w.n_active...);
+  f("moved", w.moved...);
+  f("servo", w.servo...);
+  f("servo_force", w.servo_force...);
+  f("servo_gain", w.servo_gain...);
+  f("servo_vmax", w.servo_vmax...);
+}
+
 }  // namespace gbm

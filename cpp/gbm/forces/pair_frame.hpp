@@ -1,0 +1,50 @@
+// The frame of a pair of discs: its centre line from particle i to particle j, the unit normal
+// along it, and the fallback (1, 0) for coincident centres. Every force family and the list
+// rebuild take their frames from here.
+#pragma once
+
+#include <cmath>
+
+#include "gbm/core/state.hpp"
+#include "gbm/core/types.hpp"
+
+namespace gbm {
+
+/// Centre line of a pair: x_j − x_i (m), its length d (m), unit normal n̂ = (x_j − x_i)/d.
+struct PairFrame {
+  Real dx, dy;  ///< m
+  Real d;       ///< m
+  Real nx, ny;  ///< –
+};
+
+/// The frame from the offset and its length, with one division (the hot loops' form: n̂ is
+/// (dx, dy) × (1/d)).
+inline PairFrame pair_frame(Real dx, Real dy, Real d) {
+  const Real inv_d = d > 0.0 ? 1.0 / d : 0.0;
+  return PairFrame{dx, dy, d, d > 0.0 ? dx * inv_d : 1.0, dy * inv_d};
+}
+
+/// The frame of rows i and j of the positions `px` ((N×2) row-major, m).
+inline PairFrame pair_frame(const Real* px, Index i, Index j) {
+  const Real dx = px[2 * j] - px[2 * i], dy = px[2 * j + 1] - px[2 * i + 1];
+  return pair_frame(dx, dy, std::sqrt(dx * dx + dy * dy));
+}
+
+/// The same frame in Eigen vectors, n̂ = (x_j − x_i)/d by division: for the stability bound and
+/// the crack log, which are not in a hot loop. (It may differ from pair_frame's n̂ in the last
+/// bit; each caller keeps one form, so results are reproducible bit for bit.)
+struct CentreLine {
+  Vec2 d;    ///< m, x_j − x_i
+  Real len;  ///< m
+  Vec2 n;    ///< unit normal from i to j
+};
+
+inline CentreLine centre_line(const ParticleState& p, Index i, Index j) {
+  CentreLine c;
+  c.d = (p.pos.row(j) - p.pos.row(i)).transpose();
+  c.len = c.d.norm();
+  c.n = c.len > 0.0 ? Vec2(c.d / c.len) : Vec2(1.0, 0.0);
+  return c;
+}
+
+}  // namespace gbm
