@@ -1,6 +1,6 @@
 """Step throughput: particle-steps per second on standard scenes, 1 and 2 threads.
 
-Scene ``granular`` mirrors the LAMMPS deck ../shared/peers/lammps/in.gran2d: a triangular
+Scene ``granular`` mirrors the LAMMPS deck bench/peers/lammps/in.gran2d: a triangular
 lattice of ~20,000 touching discs (diameter 0.5 % larger than the spacing, so every neighbour
 overlaps), randomly perturbed, between four walls, the top one moving down. Measures, never
 asserts: the figures go into bench/RESULTS.md.

@@ -76,7 +76,7 @@ def run(
         "e": s["youngs_modulus_pa"],
         "nu": s["poisson_ratio"],
         "imbalance_p95": imb["p95"],
-        "cracks": s["cracks"]["total"],
+        "cracks": s["cracks"],
     }
 
 

@@ -1,6 +1,6 @@
 """gbmpp vs LAMMPS on the same 2D bonded lattice, both measured in this one run.
 
-LAMMPS runs the deck ../shared/peers/lammps/in.bpm2d_ucs (BPM package: ``bond_style
+LAMMPS runs the deck bench/peers/lammps/in.bpm2d_ucs (BPM package: ``bond_style
 bpm/rotational`` between nearest neighbours, ``gran/hooke/history`` for unbonded pairs, top and
 bottom rows moved as platens) from the ``lammps[mpi]`` wheel in a throwaway venv (never a gbmpp
 dependency). gbmpp then steps the same scene: the same lattice construction with the same atom
@@ -37,7 +37,7 @@ import gbmpp
 
 BENCH = Path(__file__).resolve().parents[1]
 REPO = BENCH.parent
-DEFAULT_DECK = REPO.parent / "shared" / "peers" / "lammps" / "in.bpm2d_ucs"
+DEFAULT_DECK = Path(__file__).resolve().parent / "lammps" / "in.bpm2d_ucs"
 
 
 sys.path.insert(0, str(BENCH))

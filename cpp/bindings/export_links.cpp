@@ -55,11 +55,11 @@ void add_smooth_joints(Simulation& s, const std::vector<Tag>& a, const std::vect
 py::dict bonds(const Simulation& s) {
   const gbm::BondTable& B = s.bonds();
   py::dict d;
-  d["tag_a"] = copy_of(B.ta);
-  d["tag_b"] = copy_of(B.tb);
+  d["tag_a"] = copy_of(B.tag_a);
+  d["tag_b"] = copy_of(B.tag_b);
   d["fn"] = copy_of(B.fn);
   d["fs"] = copy_of(B.fs);
-  d["moment"] = copy_of(B.m);
+  d["moment"] = copy_of(B.moment);
   d["state"] = copy_of(B.state);
   d["area"] = member_of(B.section, [](const gbm::BondSection& x) { return x.area; });
   d["radius"] = member_of(B.section, [](const gbm::BondSection& x) { return x.radius; });
@@ -70,13 +70,13 @@ py::dict bonds(const Simulation& s) {
 py::dict joints(const Simulation& s) {
   const gbm::JointTable& J = s.joints();
   py::dict d;
-  d["tag_a"] = copy_of(J.ta);
-  d["tag_b"] = copy_of(J.tb);
+  d["tag_a"] = copy_of(J.tag_a);
+  d["tag_b"] = copy_of(J.tag_b);
   d["nx"] = copy_of(J.nx);
   d["ny"] = copy_of(J.ny);
   d["area"] = copy_of(J.area);
   d["un"] = member_of(J.vars, [](const gbm::JointVars& v) { return v.un; });
-  d["dilation"] = member_of(J.vars, [](const gbm::JointVars& v) { return v.dil; });
+  d["dilation"] = member_of(J.vars, [](const gbm::JointVars& v) { return v.dilation; });
   d["fn"] = member_of(J.vars, [](const gbm::JointVars& v) { return v.fn; });
   d["fs"] = member_of(J.vars, [](const gbm::JointVars& v) { return v.fs; });
   d["state"] = member_of(J.vars, [](const gbm::JointVars& v) { return v.state; });

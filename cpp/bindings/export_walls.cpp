@@ -36,8 +36,8 @@ py::array wall_forces(const Simulation& s) {
 py::dict wall_contacts(const Simulation& s) {
   const gbm::WallContactTable& W = s.wall_contacts();
   py::dict d;
-  d["particle"] = copy_of(W.p);
-  d["wall"] = copy_of(W.w);
+  d["particle"] = copy_of(W.particle);
+  d["wall"] = copy_of(W.wall);
   d["fn"] = copy_of(W.fn);
   d["fs"] = copy_of(W.fs);
   return d;

@@ -88,7 +88,7 @@ void Simulation::compute_forces(Real dt) {
   // a non-finite force stops the run before it can reach the positions (walls add to the
   // resultant after the gather: their few particles are checked here)
   const ParticleState& P = state.particles;
-  for (const Index k : state.wall_contacts.p)
+  for (const Index k : state.wall_contacts.particle)
     if (!std::isfinite(P.force(k, 0) + P.force(k, 1) + P.moment[k])) bad = std::max(bad, k);
   if (bad >= 0) {
     clock.forces_valid = false;

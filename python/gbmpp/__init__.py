@@ -10,16 +10,30 @@ import-linter contract): ``util`` → ``engine`` (the C++ core's only user) → 
 
 from gbmpp import rocks
 from gbmpp._version import __version__
-from gbmpp.engine import ParallelBond, Simulation, SimulationError, SmoothJoint, has_openmp
+from gbmpp.engine import (
+    BondState,
+    CrackFamily,
+    CrackMode,
+    JointState,
+    ParallelBond,
+    Simulation,
+    SimulationError,
+    SmoothJoint,
+    has_openmp,
+)
 from gbmpp.genesis import Specimen, make_specimen
 from gbmpp.io import TestResult, load_specimen, save_specimen
 from gbmpp.protocols import Control, Interrupted, biaxial, brazilian, ucs
 from gbmpp.rocks import GrainSize, LinearContact, Mineral, Rock
 
 __all__ = [
+    "BondState",
     "Control",
+    "CrackFamily",
+    "CrackMode",
     "GrainSize",
     "Interrupted",
+    "JointState",
     "LinearContact",
     "Mineral",
     "ParallelBond",

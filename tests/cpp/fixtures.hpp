@@ -57,7 +57,7 @@ inline void relaxed_box_packing(Simulation& sim, const LinearParams& lin, Real v
   const auto& C = sim.contacts();
   for (Index c = 0; c < C.size(); ++c)
     if (C.fn[c] > 0.0) ++loaded[C.i[c]], ++loaded[C.j[c]];
-  for (const auto& wc : sim.wall_contacts().p) ++loaded[wc];  // candidates, a bound
+  for (const auto& wc : sim.wall_contacts().particle) ++loaded[wc];  // candidates, a bound
   std::vector<std::uint8_t> drop(sim.state.particles.size());
   for (Index k = 0; k < sim.state.particles.size(); ++k) drop[k] = loaded[k] < 3;
   sim.state.particles.remove(drop);

@@ -10,6 +10,7 @@ are); everything else must match exactly.
 from __future__ import annotations
 
 import argparse
+import enum
 import inspect
 import json
 import warnings
@@ -33,7 +34,9 @@ def _signature(obj: Any) -> str:
         return "(...)"
 
 
-def _members(cls: type) -> dict[str, str]:
+def _members(cls: type) -> dict[str, Any]:
+    if issubclass(cls, enum.Enum):  # the codes, not the int methods an IntEnum inherits
+        return {m.name: int(m.value) for m in cls}
     out = {}
     for name, value in inspect.getmembers(cls):
         if name.startswith("_"):

@@ -33,7 +33,7 @@ def drive(sim, velocity=(0.0, 0.0), spin=0.0, max_steps=200000):
     for _ in range(max_steps):
         sim.run(1)
         b = sim.bonds()
-        if b["state"][0] != 3:
+        if b["state"][0] != gbmpp.BondState.bonded:
             return last
         last = (b["fn"][0], b["fs"][0], b["moment"][0])
     raise AssertionError("the bond never failed")
@@ -68,7 +68,7 @@ def test_tensile_failure_at_strength():
     assert -fn / (TEN * A) == pytest.approx(1.0, abs=0.005)
     assert -fn <= TEN * A
     counts = sim.crack_counts()
-    assert counts["parallel_bond_tension"] == 1 and counts["total"] == 1
+    assert counts["cracks_parallel_bond_tension"] == 1 and counts["cracks"] == 1
     ev = sim.cracks()
     # contact point mid-gap: x_i + R + gap/2, the gap at failure being σ̄c/k̄n
     assert ev["x"][0] == pytest.approx(R + 0.5 * TEN / KN, rel=1e-4) and abs(ev["y"][0]) < 1e-12
@@ -95,7 +95,7 @@ def test_shear_failure_with_and_without_normal_stress(compression):
     assert fn / A == pytest.approx(compression, abs=1e6)  # k̄n·y²/4R ≈ 0.6–0.8 MPa
     strength = (COH - tan_fa * min(-fn / A, TEN)) * A
     assert abs(fs) / strength == pytest.approx(1.0, abs=0.005)
-    assert sim.crack_counts()["parallel_bond_shear"] == 1
+    assert sim.crack_counts()["cracks_parallel_bond_shear"] == 1
 
 
 def test_bending_failure():
@@ -103,7 +103,7 @@ def test_bending_failure():
     w = step_size(sim, TEN * INERTIA / R, KN * INERTIA)
     _, _, m = drive(sim, spin=w)
     assert abs(m) * R / INERTIA / TEN == pytest.approx(1.0, abs=0.005)
-    assert sim.crack_counts()["parallel_bond_tension"] == 1
+    assert sim.crack_counts()["cracks_parallel_bond_tension"] == 1
 
 
 def test_broken_pair_carries_compression_not_tension():
@@ -116,7 +116,7 @@ def test_broken_pair_carries_compression_not_tension():
     sim.positions[1] = (2 * R - 1e-6, 0.0)  # closed: the linear contact pushes back
     sim.run(1)
     assert sim.forces[1, 0] == pytest.approx(1e9 * 1e-6, rel=1e-9)
-    assert sim.bonds()["fn"].size == 0 or sim.bonds()["state"][0] != 3
+    assert sim.bonds()["fn"].size == 0 or sim.bonds()["state"][0] != gbmpp.BondState.bonded
 
 
 def bonded_block(nx=12, ny=12):
@@ -139,7 +139,7 @@ def test_energy_balance_through_bond_failure():
     e0 = sim.energy()
     sim.run(20000)
     e = sim.energy()
-    assert sim.crack_counts()["total"] >= 10
+    assert sim.crack_counts()["cracks"] >= 10
     d = {k: e[k] - e0[k] for k in e}
     stored = d["kinetic"] + d["strain"] + d["strain_bond"]
     lost = d["dissipated_damping"] + d["dissipated_friction"] + d["dissipated_bond"]

@@ -95,7 +95,7 @@ def power_law_model(task: Task, cache: str | None, threads: int) -> dict:
             "ci_lsr_pa": 0.30 * ucs * f["boundary"] ** 0.3 / f["grain"] ** 0.1,
             "ci_cvs_pa": math.nan,
             "ci_crack_fraction_pa": math.nan,
-            "cd_pa": ucs,
+            "cd_volumetric_pa": ucs,
             "cd_axisymmetric_pa": ucs,
         }
     return row | {"tensile_strength_pa": 16e6 * f["tension"] ** 0.9 * f["boundary"] ** 0.3 * noise}
@@ -141,7 +141,7 @@ def test_measure_names_failed_tasks_and_averages_the_rest():
             "youngs_modulus_pa": 50e9,
             "poisson_ratio": 0.2,
             "ci_lsr_pa": 40e6,
-            "cd_pa": 95e6,
+            "cd_volumetric_pa": 95e6,
             "cd_axisymmetric_pa": 80e6,
         },
         {
@@ -152,7 +152,7 @@ def test_measure_names_failed_tasks_and_averages_the_rest():
             "youngs_modulus_pa": 60e9,
             "poisson_ratio": 0.3,
             "ci_lsr_pa": 60e6,
-            "cd_pa": 118e6,
+            "cd_volumetric_pa": 118e6,
             "cd_axisymmetric_pa": 120e6,
         },
         {"name": "u3", "test": "ucs", "status": "failed", "error": "boom"},

@@ -116,7 +116,7 @@ def test_energy_tracking_does_not_change_the_motion():
         )
         sim.track_energy = track
         sim.run(3000)
-        runs.append((np.array(sim.positions), sim.crack_counts()["total"]))
+        runs.append((np.array(sim.positions), sim.crack_counts()["cracks"]))
     np.testing.assert_array_equal(runs[0][0], runs[1][0])
     assert runs[0][1] == runs[1][1] > 0
 

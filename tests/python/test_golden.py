@@ -140,13 +140,8 @@ def _numpy_dispatch() -> list[str]:
 def test_gbm_specimen_under_ucs(update, tmp_path):
     """The UCS protocol on a 0.1.0 specimen file: 16 chunks of 50 steps at 60/s, fast enough to
     crack it; the protocol's history and the engine state are compared."""
-    if update:
-        GOLDEN_DIR.mkdir(parents=True, exist_ok=True)
-        gbmpp.save_specimen(_make_golden_specimen(), SPECIMEN)
-        (GOLDEN_DIR / "gbm_specimen_machine.json").write_text(
-            json.dumps({"numpy": np.__version__, "numpy_dispatch": _numpy_dispatch()}, indent=1)
-            + "\n"
-        )
+    # SPECIMEN was written by gbmpp 0.1.0 and is never rewritten: it is the test that such files
+    # still load (made from GENESIS on the machine of gbm_specimen_machine.json)
     spec = gbmpp.load_specimen(SPECIMEN, threads=1)
     assert 200 <= spec.n_particles <= 800
     control = gbmpp.Control(stop_after_chunks=15)

@@ -45,7 +45,7 @@ def test_normal_is_oriented_and_stored():
     j = sim.joints()
     np.testing.assert_allclose([j["nx"][0], j["ny"][0]], NJ, rtol=1e-15)
     assert j["area"][0] == pytest.approx(A, rel=1e-15)
-    assert j["state"][0] == 3
+    assert j["state"][0] == gbmpp.JointState.bonded
 
 
 def test_stiffness_acts_along_the_joint_normal_and_plane():
@@ -118,7 +118,7 @@ def run_until_break(sim, direction, speed_steps: int, load: float, stiffness: fl
     for _ in range(5 * speed_steps):
         sim.run(1)
         j = sim.joints()
-        if j["state"][0] != 3:
+        if j["state"][0] != gbmpp.JointState.bonded:
             return last, j
         last = (j["fn"][0], j["fs"][0])
     raise AssertionError("the joint never broke")
@@ -130,12 +130,15 @@ def test_bonded_joint_breaks_in_tension_at_strength():
     (fn, _), j = run_until_break(sim, NJ, 2000, ten * A, KN * A)
     # one step moves the force by 1/2000 of the strength: that is the resolution
     assert -fn == pytest.approx(ten * A, rel=1e-3)
-    assert j["state"][0] == 1 and j["fn"][0] == 0.0
+    assert j["state"][0] == gbmpp.JointState.broke_tension and j["fn"][0] == 0.0
     c = sim.cracks()
-    assert len(c["step"]) == 1 and c["family"][0] == 1 and c["mode"][0] == 1
+    assert len(c["step"]) == 1
+    assert (
+        c["family"][0] == gbmpp.CrackFamily.smooth_joint and c["mode"][0] == gbmpp.CrackMode.tension
+    )
     # the crack runs along the joint plane, not across the centre line
     assert c["angle"][0] == pytest.approx(np.arctan2(SJ[1], SJ[0]) % np.pi, rel=1e-9)
-    assert sim.crack_counts()["smooth_joint_tension"] == 1
+    assert sim.crack_counts()["cracks_smooth_joint_tension"] == 1
 
 
 @pytest.mark.parametrize("sigma", [0.0, 10e6])
@@ -149,9 +152,11 @@ def test_bonded_joint_breaks_in_shear_at_coulomb_strength(sigma):
     (fn, fs), j = run_until_break(sim, SJ, 4000, strength, KS * A)
     assert fn / A == pytest.approx(sigma, rel=1e-9, abs=1e-3)
     assert abs(fs) == pytest.approx(strength, rel=5e-4)
-    assert j["state"][0] == 2
+    assert j["state"][0] == gbmpp.JointState.broke_shear
     c = sim.cracks()
-    assert c["family"][0] == 1 and c["mode"][0] == 2
+    assert (
+        c["family"][0] == gbmpp.CrackFamily.smooth_joint and c["mode"][0] == gbmpp.CrackMode.shear
+    )
     assert c["energy"][0] == pytest.approx(
         0.5 * fs**2 / (KS * A) - 0.5 * (mu * fn) ** 2 / (KS * A), rel=2e-3
     )
@@ -219,7 +224,7 @@ def test_free_jointed_pair_conserves_momentum_and_energy():
     sim.run(20000)
     e = sim.energy()
     p1, l1 = momenta()
-    assert sim.joints()["state"][0] == 3 and e["strain_joint"] > 0
+    assert sim.joints()["state"][0] == gbmpp.JointState.bonded and e["strain_joint"] > 0
     np.testing.assert_allclose(p1, p0, atol=1e-12 * np.abs(p0).max())
     assert l1 == pytest.approx(l0, rel=1e-10)
     total0 = e0["kinetic"] + e0["strain_joint"]
@@ -300,8 +305,8 @@ def test_energy_balance_through_joint_failure():
     sim.run(20000)
     e = sim.energy()
     counts = sim.crack_counts()
-    assert counts["smooth_joint_tension"] + counts["smooth_joint_shear"] >= 5
-    assert np.any(sim.joints()["state"] != 3)
+    assert counts["cracks_smooth_joint"] >= 5
+    assert np.any(sim.joints()["state"] != gbmpp.JointState.bonded)
     d = {k: e[k] - e0[k] for k in e}
     stored = d["kinetic"] + d["strain"] + d["strain_bond"] + d["strain_joint"]
     lost = d["dissipated_damping"] + d["dissipated_friction"] + d["dissipated_bond"]

@@ -36,7 +36,7 @@ def test_brazilian_strength_is_2p_over_pi_d_t(disc_result):
     after = h["axial_stress"][split:]
     fall = np.flatnonzero(after < 0.95 * after[0])
     assert len(fall) and np.all(after[: fall[0]] <= after[0])
-    assert s["cracks"]["total"] > 0
+    assert s["cracks"] > 0
     assert s["platen_imbalance_before_peak"]["p95"] < 0.01
 
 

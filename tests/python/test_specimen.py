@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from conftest import small_rock
 
+import gbmpp
 from gbmpp.genesis.geometry import containing_polygon
 from gbmpp.genesis.specimen import BOND_GAP, joint_normals, make_specimen, microcracked
 from gbmpp.viz import plot_specimen
@@ -167,9 +168,11 @@ def test_microcracked_specimen_keeps_its_geometry(rock, spec):
     np.testing.assert_array_equal(j1["tag_a"], j0["tag_a"])
     np.testing.assert_array_equal(j1["nx"], j0["nx"])
     state = np.asarray(j1["state"])
-    assert np.all(np.asarray(j0["state"]) == 3)
+    assert np.all(np.asarray(j0["state"]) == gbmpp.JointState.bonded)
     assert (
-        cracked.n_microcracked_joints == np.sum(state == 0) == cracked.n_joints - np.sum(state == 3)
+        cracked.n_microcracked_joints
+        == np.sum(state == gbmpp.JointState.unbonded)
+        == cracked.n_joints - np.sum(state == gbmpp.JointState.bonded)
     )
     # about 40 % of the ~hundreds of grain pairs: a loose bound, the pairs differ in length
     assert 0.2 < cracked.n_microcracked_joints / cracked.n_joints < 0.6

@@ -75,12 +75,10 @@ def test_local_pool_keeps_every_task_in_order(local_rows):
     assert "strain_rate" in rows[1]["error"] and "after 2 tries" in rows[1]["error"]
     for r in (rows[0], rows[2]):
         assert r["peak_stress_pa"] > 0 and r["case"] == "a"
-        assert (
-            r["cracks_at_peak_intragrain"] + r["cracks_at_peak_grain_boundary"] <= r["cracks_total"]
-        )
+        assert r["cracks_at_peak_parallel_bond"] + r["cracks_at_peak_smooth_joint"] <= r["cracks"]
         # a bond or a joint breaks once: each family's cracks are bounded by its contacts
-        assert 0 < r["cracks_intragrain"] <= r["n_bonds"]
-        assert r["cracks_grain_boundary"] <= r["n_joints"] and r["n_joints"] > 0
+        assert 0 < r["cracks_parallel_bond"] <= r["n_bonds"]
+        assert r["cracks_smooth_joint"] <= r["n_joints"] and r["n_joints"] > 0
 
 
 def test_rows_do_not_depend_on_where_a_task_ran(local_rows):
@@ -215,7 +213,7 @@ def test_cli_sweep_writes_the_table(tmp_path, capsys):
             h["axial_strain"], h["lateral_strain"], h["axial_stress"], h["cracks"]
         )
         assert t.peak_stress == float(r["peak_stress_pa"]) == np.max(h["axial_stress"])
-        assert t.cd_volumetric == float(r["cd_pa"])
+        assert t.cd_volumetric == float(r["cd_volumetric_pa"])
         assert t.cd_axisymmetric == float(r["cd_axisymmetric_pa"])
         for key in ("ci_lsr", "ci_lsr_area"):  # NaN where a curve has no departure: equal too
             np.testing.assert_equal(getattr(t, key), float(r[f"{key}_pa"]))

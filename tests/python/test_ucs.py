@@ -61,15 +61,15 @@ def test_ucs_history_and_summary(result):
     np.testing.assert_allclose(h["volumetric_strain"], h["axial_strain"] + h["lateral_strain"])
     # cracks by family and mode add up, and match the crack log
     parts = (
-        h["cracks_pb_tension"]
-        + h["cracks_pb_shear"]
-        + h["cracks_sj_tension"]
-        + h["cracks_sj_shear"]
+        h["cracks_parallel_bond_tension"]
+        + h["cracks_parallel_bond_shear"]
+        + h["cracks_smooth_joint_tension"]
+        + h["cracks_smooth_joint_shear"]
     )
     np.testing.assert_array_equal(parts, h["cracks"])
-    c = s["cracks"]
-    assert c["total"] == len(result.cracks["step"]) == h["cracks"][-1]
-    assert c["tensile"] + c["shear"] == c["total"] == c["intragrain"] + c["grain_boundary"]
+    assert s["cracks"] == len(result.cracks["step"]) == h["cracks"][-1]
+    assert s["cracks_tension"] + s["cracks_shear"] == s["cracks"]
+    assert s["cracks_parallel_bond"] + s["cracks_smooth_joint"] == s["cracks"]
     # the elastic part: E from the σ–ε_a slope, of the order of the contact modulus
     assert 10e9 < s["youngs_modulus_pa"] < 200e9 and 0.0 < s["poisson_ratio"] < 0.5
 

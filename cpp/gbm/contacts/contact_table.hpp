@@ -43,19 +43,20 @@ void visit_contact_columns(F&& f, T&... t) {
 
 /// Disc–wall linear contacts, one row per candidate (particle, wall).
 struct WallContactTable {
-  std::vector<Index> p;            ///< (W) particle row
-  std::vector<int> w;              ///< (W) wall index
+  std::vector<Index> particle;     ///< (W) particle row
+  std::vector<int> wall;           ///< (W) wall index
   std::vector<std::uint64_t> key;  ///< (W) (tag << 16) | wall
   std::vector<Real> kn, ks, mu;    ///< (W) N/m, N/m, –
   std::vector<Real> fn, fs;        ///< (W) N; frame n̂ from particle to wall, t̂ = ẑ × n̂
-  std::vector<Real> fx, fy, m;     ///< (W) force (N) and moment (N·m) on the particle
-  Index size() const { return static_cast<Index>(p.size()); }
+  std::vector<Real> fx, fy;        ///< (W) N, force on the particle
+  std::vector<Real> moment;        ///< (W) N·m, moment on the particle
+  Index size() const { return static_cast<Index>(particle.size()); }
 };
 
 template <class F, class... T>
 void visit_wall_contact_columns(F&& f, T&... t) {
-  f("p", t.p...);
-  f("w", t.w...);
+  f("particle", t.particle...);
+  f("wall", t.wall...);
   f("key", t.key...);
   f("kn", t.kn...);
   f("ks", t.ks...);
@@ -64,7 +65,7 @@ void visit_wall_contact_columns(F&& f, T&... t) {
   f("fs", t.fs...);
   f("fx", t.fx...);
   f("fy", t.fy...);
-  f("m", t.m...);
+  f("moment", t.moment...);
 }
 
 }  // namespace gbm

@@ -38,10 +38,10 @@ FamilyTotals parallel_bond_forces(const Model& model, State& state, Workspace& w
       const Real vt = -dvx * f.ny + dvy * f.nx - pw[j] * aj - pw[i] * ai;
       const BondUpdate u =
           ParallelBondEvaluator::update(vn * dt, vt * dt, (pw[j] - pw[i]) * dt, B.fn[b], B.fs[b],
-                                        B.m[b], B.params[b], B.section[b]);
+                                        B.moment[b], B.params[b], B.section[b]);
       B.fn[b] = u.fn;
       B.fs[b] = u.fs;
-      B.m[b] = u.m;
+      B.moment[b] = u.m;
       B.fx[b] = u.fn * f.nx - u.fs * f.ny;
       B.fy[b] = u.fn * f.ny + u.fs * f.nx;
       B.mi[b] = -ai * u.fs - u.m;
@@ -77,8 +77,8 @@ void log_bond_cracks(State& state) {
     const Real ai = P.radius[i] + 0.5 * (c.len - P.radius[i] - P.radius[j]);
     const CrackMode mode = B.state[b] == kBrokeTension ? kTension : kShear;
     // the crack runs across the bond
-    state.cracks.push_back(crack_event(P, state.clock, i, j, B.ta[b], B.tb[b], kParallelBond, mode,
-                                       P.pos(i, 0) + ai * c.n.x(), P.pos(i, 1) + ai * c.n.y(),
+    state.cracks.push_back(crack_event(P, state.clock, i, j, B.tag_a[b], B.tag_b[b], kParallelBond,
+                                       mode, P.pos(i, 0) + ai * c.n.x(), P.pos(i, 1) + ai * c.n.y(),
                                        crack_angle(c.n.x(), c.n.y()), B.released[b]));
   }
 }

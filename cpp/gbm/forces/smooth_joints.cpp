@@ -101,8 +101,8 @@ void log_joint_cracks(State& state) {
     const JointGeometry g = joint_geometry(P.pos.data(), P.radius.data(), i, j);
     const CrackMode mode = J.vars[q].state == kJointBrokeTension ? kTension : kShear;
     // the crack runs along the joint plane
-    state.cracks.push_back(crack_event(P, state.clock, i, j, J.ta[q], J.tb[q], kSmoothJoint, mode,
-                                       P.pos(i, 0) + g.rix, P.pos(i, 1) + g.riy,
+    state.cracks.push_back(crack_event(P, state.clock, i, j, J.tag_a[q], J.tag_b[q], kSmoothJoint,
+                                       mode, P.pos(i, 0) + g.rix, P.pos(i, 1) + g.riy,
                                        crack_angle(J.nx[q], J.ny[q]), J.released[q]));
   }
 }

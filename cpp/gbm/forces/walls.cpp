@@ -24,15 +24,15 @@ FamilyTotals wall_forces(const Model& model, State& state, Real dt) {
     w.n_active = 0;
   }
   for (Index c = 0; c < W.size(); ++c) {
-    const Index k = W.p[c];
-    Wall& wl = walls[W.w[c]];
+    const Index k = W.particle[c];
+    Wall& wl = walls[W.wall[c]];
     const Real d =
         (px[2 * k] - wl.point.x()) * wl.normal.x() + (px[2 * k + 1] - wl.point.y()) * wl.normal.y();
     const Real overlap = pr[k] - d;
     if (!(overlap > 0.0)) {
       if (track && W.fs[c] != 0.0 && W.ks[c] > 0.0)
         t.dissipated += 0.5 * W.fs[c] * W.fs[c] / W.ks[c];
-      W.fn[c] = W.fs[c] = W.fx[c] = W.fy[c] = W.m[c] = 0.0;
+      W.fn[c] = W.fs[c] = W.fx[c] = W.fy[c] = W.moment[c] = 0.0;
       continue;
     }
     const Real nx = -wl.normal.x(), ny = -wl.normal.y();  // particle → wall
@@ -46,10 +46,10 @@ FamilyTotals wall_forces(const Model& model, State& state, Real dt) {
     const Real wx = u.fn * nx - u.fs * ny, wy = u.fn * ny + u.fs * nx;  // on the wall
     W.fx[c] = -wx;
     W.fy[c] = -wy;
-    W.m[c] = -a * u.fs;
+    W.moment[c] = -a * u.fs;
     pf[2 * k] += W.fx[c];
     pf[2 * k + 1] += W.fy[c];
-    pm[k] += W.m[c];
+    pm[k] += W.moment[c];
     wl.force += Vec2(wx, wy);
     wl.contact_stiffness += W.kn[c];
     ++wl.n_active;

@@ -104,14 +104,15 @@ void read_tables(const Reader& r, State& s, long n, bool lists_valid) {
         [f = table(group, rows)](const char* name, ColumnRole, auto& column) { f(name, column); };
   };
   visit_contact_columns(table("contacts/", static_cast<long>(r.rows("contacts/i"))), s.contacts);
-  visit_wall_contact_columns(table("wall_contacts/", static_cast<long>(r.rows("wall_contacts/p"))),
-                             s.wall_contacts);
-  visit_bond_columns(linked("bonds/", static_cast<long>(r.rows("bonds/ta"))), s.bonds);
-  visit_joint_columns(linked("joints/", static_cast<long>(r.rows("joints/ta"))), s.joints);
+  visit_wall_contact_columns(
+      table("wall_contacts/", static_cast<long>(r.rows("wall_contacts/particle"))),
+      s.wall_contacts);
+  visit_bond_columns(linked("bonds/", static_cast<long>(r.rows("bonds/tag_a"))), s.bonds);
+  visit_joint_columns(linked("joints/", static_cast<long>(r.rows("joints/tag_a"))), s.joints);
   r.require_range("contacts/i", s.contacts.i, 0, row_hi);
   r.require_range("contacts/j", s.contacts.j, 0, row_hi);
-  r.require_range("wall_contacts/p", s.wall_contacts.p, 0, row_hi);
-  r.require_range("wall_contacts/w", s.wall_contacts.w, 0,
+  r.require_range("wall_contacts/particle", s.wall_contacts.particle, 0, row_hi);
+  r.require_range("wall_contacts/wall", s.wall_contacts.wall, 0,
                   lists_valid ? static_cast<long>(s.walls.size()) : row_hi);
   r.require_range("bonds/i", s.bonds.i, 0, row_hi);
   r.require_range("bonds/j", s.bonds.j, 0, row_hi);

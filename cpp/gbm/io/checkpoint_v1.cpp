@@ -19,6 +19,17 @@ const std::pair<const char*, const char*> kParticleNames[] = {
     {"mass", "masses"},      {"inertia", "inertias"}, {"tag", "tags"},     {"grain", "grains"},
     {"mineral", "minerals"}, {"fixity", "fixity"},    {"rtag", "rtag"}};
 
+// format-1 table columns renamed in format 2 (one name from the C++ column to the Python key)
+const std::pair<const char*, const char*> kColumnNames[] = {
+    {"bonds/ta", "bonds/tag_a"},
+    {"bonds/tb", "bonds/tag_b"},
+    {"bonds/m", "bonds/moment"},
+    {"joints/ta", "joints/tag_a"},
+    {"joints/tb", "joints/tag_b"},
+    {"wall_contacts/p", "wall_contacts/particle"},
+    {"wall_contacts/w", "wall_contacts/wall"},
+    {"wall_contacts/m", "wall_contacts/moment"}};
+
 /// Splits the columns of one positional record into named datasets.
 class Split {
  public:
@@ -168,6 +179,7 @@ FileContents translate_format_1(const FileContents& in, const std::string& prefi
   for (const auto& [from, to] : kParticleNames)
     s.rename(std::string("particles/") + from, std::string("particles/") + to);
   s.rename("particles/pos_at_build", "particles/positions_at_build");
+  for (const auto& [from, to] : kColumnNames) s.rename(from, to);
   translate_model(s);
   translate_walls(s);
   translate_links(s);

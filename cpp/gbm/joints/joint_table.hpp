@@ -11,7 +11,7 @@
 namespace gbm {
 
 struct JointTable {
-  std::vector<Tag> ta, tb;          ///< (J) particle tags; ta is on surface 1, tb on surface 2
+  std::vector<Tag> tag_a, tag_b;    ///< (J) particle tags; tag_a on surface 1, tag_b on surface 2
   std::vector<Index> i, j;          ///< (J) current rows of ta and tb (refreshed at rebuild)
   std::vector<std::uint64_t> key;   ///< (J) pair_key(ta, tb), sorted copy in `sorted_keys`
   std::vector<JointParams> params;  ///< (J) per-joint parameters
@@ -24,7 +24,7 @@ struct JointTable {
   std::vector<Real> fx, fy, mi, mj;   ///< (J) force on j (N), moments on i and j (N·m)
   std::vector<Index> adj_start, adj;  ///< CSR: (N + 1) offsets, (2J) entries 2q + side
   std::vector<std::uint64_t> sorted_keys;  ///< (J) ascending, to keep joint pairs off the contacts
-  Index size() const { return static_cast<Index>(ta.size()); }
+  Index size() const { return static_cast<Index>(tag_a.size()); }
 
   /// Keep the rows where keep[q] != 0 (order preserved); the forces start at zero.
   void compact(const std::vector<std::uint8_t>& keep);
@@ -34,8 +34,8 @@ struct JointTable {
 /// adjacency and sorted_keys are derived).
 template <class F, class... T>
 void visit_joint_columns(F&& f, T&... t) {
-  f("ta", kKept, t.ta...);
-  f("tb", kKept, t.tb...);
+  f("tag_a", kKept, t.tag_a...);
+  f("tag_b", kKept, t.tag_b...);
   f("i", kKept, t.i...);
   f("j", kKept, t.j...);
   f("key", kKept, t.key...);

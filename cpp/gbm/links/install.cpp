@@ -78,8 +78,8 @@ void check_joints(const State& state, const std::vector<Tag>& a, const std::vect
                " would get two smooth joints: one joint per pair is allowed");
   for (Index q = 0; q < bonds.size(); ++q) {
     if (bonds.state[q] != kBonded) continue;
-    if (std::binary_search(keys.begin(), keys.end(), pair_key(bonds.ta[q], bonds.tb[q])))
-      fail_input("particle tags ", bonds.ta[q], " and ", bonds.tb[q],
+    if (std::binary_search(keys.begin(), keys.end(), pair_key(bonds.tag_a[q], bonds.tag_b[q])))
+      fail_input("particle tags ", bonds.tag_a[q], " and ", bonds.tag_b[q],
                  " have a parallel bond and would get a smooth joint too: a pair is either "
                  "inside a grain (bond) or across a grain boundary (joint)");
   }
@@ -98,7 +98,7 @@ void install_parallel_bonds(const Model& model, State& state, const std::vector<
     fail_input("bond arrays must have the same length: tags_a ", a.size(), ", tags_b ", b.size(),
                ", parameters ", params.size(), ", pb_rmul ", rmul.size());
   std::vector<std::uint64_t> keys;
-  keys.reserve(nb + bonds.ta.size());
+  keys.reserve(nb + bonds.tag_a.size());
   for (std::size_t k = 0; k < nb; ++k) {
     require_link(particles, a[k], b[k], k, "bond");
     const BondParams& p = params[k];
@@ -114,7 +114,7 @@ void install_parallel_bonds(const Model& model, State& state, const std::vector<
     keys.push_back(pair_key(a[k], b[k]));
   }
   for (Index k = 0; k < bonds.size(); ++k)
-    if (bonds.state[k] == kBonded) keys.push_back(pair_key(bonds.ta[k], bonds.tb[k]));
+    if (bonds.state[k] == kBonded) keys.push_back(pair_key(bonds.tag_a[k], bonds.tag_b[k]));
   std::sort(keys.begin(), keys.end());
   const auto dup = std::adjacent_find(keys.begin(), keys.end());
   if (dup != keys.end())
@@ -128,8 +128,8 @@ void install_parallel_bonds(const Model& model, State& state, const std::vector<
                  "inside a grain (bond) or across a grain boundary (joint)");
   for (std::size_t k = 0; k < nb; ++k) {
     const Index ia = particles.index_of(a[k]), ib = particles.index_of(b[k]);
-    bonds.ta.push_back(a[k]);
-    bonds.tb.push_back(b[k]);
+    bonds.tag_a.push_back(a[k]);
+    bonds.tag_b.push_back(b[k]);
     bonds.i.push_back(ia);
     bonds.j.push_back(ib);
     bonds.params.push_back(params[k]);
@@ -137,7 +137,7 @@ void install_parallel_bonds(const Model& model, State& state, const std::vector<
         BondSection::of(rmul[k], particles.radius[ia], particles.radius[ib], model.thickness));
     bonds.fn.push_back(0.0);
     bonds.fs.push_back(0.0);
-    bonds.m.push_back(0.0);
+    bonds.moment.push_back(0.0);
     bonds.state.push_back(kBonded);
   }
 }
@@ -153,7 +153,7 @@ void pairs_within_gap(const State& state, Real gap, std::vector<Tag>& a, std::ve
   // pairs already linked (an intact bond or a joint) are not candidates
   std::vector<std::uint64_t> linked = joints.sorted_keys;
   for (Index q = 0; q < bonds.size(); ++q)
-    if (bonds.state[q] == kBonded) linked.push_back(pair_key(bonds.ta[q], bonds.tb[q]));
+    if (bonds.state[q] == kBonded) linked.push_back(pair_key(bonds.tag_a[q], bonds.tag_b[q]));
   std::sort(linked.begin(), linked.end());
   a.clear();
   b.clear();
@@ -179,8 +179,8 @@ void install_smooth_joints(const Model& model, State& state, const std::vector<T
     unit_direction(normal[k], n);  // checked above
     // surface 2 is the side n̂_j points into: make it the side of the second particle
     if (n.dot((particles.pos.row(ib) - particles.pos.row(ia)).transpose()) < 0.0) n = -n;
-    J.ta.push_back(a[k]);
-    J.tb.push_back(b[k]);
+    J.tag_a.push_back(a[k]);
+    J.tag_b.push_back(b[k]);
     J.i.push_back(ia);
     J.j.push_back(ib);
     J.key.push_back(pair_key(a[k], b[k]));

@@ -28,7 +28,7 @@ void refresh_bond_rows(State& state, Workspace& work) {
   BondTable& B = state.bonds;
   work.keep.assign(static_cast<std::size_t>(B.size()), 0);
   for (Index b = 0; b < B.size(); ++b) {
-    const Tag ta = B.ta[b], tb = B.tb[b];
+    const Tag ta = B.tag_a[b], tb = B.tag_b[b];
     const bool alive = P.contains(ta) && P.contains(tb);
     work.keep[b] = (B.state[b] == kBonded && alive) ? 1 : 0;
     if (alive) {
@@ -47,9 +47,9 @@ void refresh_joint_rows(State& state, Workspace& work) {
   bool all_alive = true;
   work.keep.assign(static_cast<std::size_t>(J.size()), 1);
   for (Index q = 0; q < J.size(); ++q) {
-    if (P.contains(J.ta[q]) && P.contains(J.tb[q])) {
-      J.i[q] = P.rtag[J.ta[q]];
-      J.j[q] = P.rtag[J.tb[q]];
+    if (P.contains(J.tag_a[q]) && P.contains(J.tag_b[q])) {
+      J.i[q] = P.rtag[J.tag_a[q]];
+      J.j[q] = P.rtag[J.tag_b[q]];
     } else {
       work.keep[q] = 0;
       all_alive = false;

@@ -70,27 +70,27 @@ void build_contacts(const Model& model, State& state, Workspace& work, Real skin
 void build_wall_contacts(const Model& model, State& state, const Workspace& work, Real skin) {
   const ParticleState& P = state.particles;
   WallContactTable& W = state.wall_contacts;
-  W.p.clear();
-  W.w.clear();
+  W.particle.clear();
+  W.wall.clear();
   for (int w = 0; w < static_cast<int>(state.walls.size()); ++w) {
     const Wall& wl = state.walls[w];
     for (Index k = 0; k < P.size(); ++k) {
       const Real d = (P.pos.row(k).transpose() - wl.point).dot(wl.normal);
       if (d < P.radius[k] + skin) {
-        W.p.push_back(k);
-        W.w.push_back(w);
+        W.particle.push_back(k);
+        W.wall.push_back(w);
       }
     }
   }
   const Index nw = W.size();
   for (auto* column : {&W.kn, &W.ks, &W.mu, &W.fs}) column->resize(nw);
   W.key.resize(nw);
-  for (auto* column : {&W.fn, &W.fx, &W.fy, &W.m}) column->assign(nw, 0.0);
+  for (auto* column : {&W.fn, &W.fx, &W.fy, &W.moment}) column->assign(nw, 0.0);
   for (Index c = 0; c < nw; ++c) {
-    W.key[c] =
-        (static_cast<std::uint64_t>(P.tag[W.p[c]]) << 16) | static_cast<std::uint64_t>(W.w[c]);
+    W.key[c] = (static_cast<std::uint64_t>(P.tag[W.particle[c]]) << 16) |
+               static_cast<std::uint64_t>(W.wall[c]);
     linear_wall_stiffness(model.linear, model.thickness, W.kn[c], W.ks[c]);
-    W.mu[c] = state.walls[W.w[c]].fric;
+    W.mu[c] = state.walls[W.wall[c]].fric;
     W.fs[c] = recall(work, ~W.key[c]);
   }
 }
@@ -108,7 +108,8 @@ Real stability_bound(const State& state, Workspace& work) {
     bound.add_pair(a, b, line.n, C.kn[c], C.ks[c], 0.0, P.radius[a], P.radius[b]);
   }
   for (Index c = 0; c < W.size(); ++c)
-    bound.add_wall(W.p[c], state.walls[W.w[c]].normal, W.kn[c], W.ks[c], P.radius[W.p[c]]);
+    bound.add_wall(W.particle[c], state.walls[W.wall[c]].normal, W.kn[c], W.ks[c],
+                   P.radius[W.particle[c]]);
   const BondTable& B = state.bonds;
   for (Index b = 0; b < B.size(); ++b) {
     const Index a = B.i[b], c = B.j[b];

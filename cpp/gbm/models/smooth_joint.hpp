@@ -30,10 +30,10 @@ enum JointState : std::uint8_t {
 
 /// State of one joint between steps.
 struct JointVars {
-  Real un = 0.0;   ///< m, accumulated normal closure since installation (closing +)
-  Real dil = 0.0;  ///< m, accumulated dilation (adds to the closure: F_n = k_n A (u_n + dil))
-  Real fn = 0.0;   ///< N, normal force (compression +)
-  Real fs = 0.0;   ///< N, shear force along ŝ = ẑ × n̂_j on the surface-2 body
+  Real un = 0.0;        ///< m, accumulated normal closure since installation (closing +)
+  Real dilation = 0.0;  ///< m, accumulated dilation (adds to the closure: F_n = k_n A (u_n + dil))
+  Real fn = 0.0;        ///< N, normal force (compression +)
+  Real fs = 0.0;        ///< N, shear force along ŝ = ẑ × n̂_j on the surface-2 body
   std::uint8_t state = kJointBonded;
 };
 
@@ -52,7 +52,7 @@ void visit_joint_params(F&& f, P&... p) {
 template <class F, class... V>
 void visit_joint_vars(F&& f, V&... v) {
   f("un", v.un...);
-  f("dilation", v.dil...);
+  f("dilation", v.dilation...);
   f("fn", v.fn...);
   f("fs", v.fs...);
   f("state", v.state...);
@@ -83,7 +83,7 @@ struct SmoothJointEvaluator {
     const Real kna = p.kn * area, ksa = p.ks * area;
     Real fs_trial = old.fs - ksa * dus;
     if (v.state == kJointBonded) {
-      v.fn = kna * (v.un + v.dil);
+      v.fn = kna * (v.un + v.dilation);
       u.sigma = v.fn / area;
       u.tau = std::abs(fs_trial) / area;
       // strict: a bond with zero strength holds until it is loaded at all
@@ -99,7 +99,7 @@ struct SmoothJointEvaluator {
       u.released = energy(v.fn, fs_trial, p, area);  // the unbonded forces are subtracted below
     }
     // unbonded: no tension; Coulomb limit on the shear force, with dilation while slipping
-    const Real fn_open = kna * (v.un + v.dil);
+    const Real fn_open = kna * (v.un + v.dilation);
     if (!(fn_open > 0.0)) {
       v.fn = v.fs = 0.0;
       if (!u.failed) u.dissipated = shear_work(dus, old.fs, 0.0) + spring(old.fs, ksa);
@@ -116,8 +116,8 @@ struct SmoothJointEvaluator {
       if (p.tan_da > 0.0 && ksa > 0.0 && !u.failed) {
         const Real ddil = excess / ksa * p.tan_da;
         const Real fn0 = v.fn;
-        v.dil += ddil;
-        v.fn = kna * (v.un + v.dil);
+        v.dilation += ddil;
+        v.fn = kna * (v.un + v.dilation);
         // dilation loads the normal spring without relative motion: that energy comes out of the
         // slip work (Mas Ivars et al. 2011), so it is taken off the dissipation
         u.dissipated -= spring(v.fn, kna) - spring(fn0, kna);

@@ -64,10 +64,10 @@ def main(argv: list[str] | None = None) -> None:
         f"  sigma_cd           {th['cd_axisymmetric'] / 1e6:8.1f} MPa (lab volumetric reversal, "
         "ε_a + 2ε_l)"
     )
-    c = s["cracks"]
     print(
-        f"  cracks             {c['total']:8d} ({c['intragrain']} intragrain, "
-        f"{c['grain_boundary']} grain boundary; {c['tensile']} tensile, {c['shear']} shear)"
+        f"  cracks             {s['cracks']:8d} ({s['cracks_parallel_bond']} in parallel bonds "
+        f"(intragrain), {s['cracks_smooth_joint']} in smooth joints (grain boundaries); "
+        f"{s['cracks_tension']} tension, {s['cracks_shear']} shear)"
     )
     for w in caught:
         print(f"  warning: {w.message}")

@@ -39,9 +39,7 @@ def report_line(res: TestResult, out: Path) -> str:
     s = res.summary
     files = f"wrote {out}/summary.json, history.csv, cracks.csv, report.png"
     if s["test"] == "brazilian":
-        return (
-            f"BTS {s['tensile_strength_pa'] / 1e6:.2f} MPa, {s['cracks']['total']} cracks; {files}"
-        )
+        return f"BTS {s['tensile_strength_pa'] / 1e6:.2f} MPa, {s['cracks']} cracks; {files}"
 
     def mpa(key: str) -> str:
         v = s[key]
@@ -51,7 +49,7 @@ def report_line(res: TestResult, out: Path) -> str:
         f"{s['test']}: peak {mpa('peak_stress_pa')}, "
         f"E {s['youngs_modulus_pa'] / 1e9:.1f} GPa, "
         f"nu {s['poisson_ratio']:.3f}, sigma_ci {mpa('crack_initiation_pa')}, "
-        f"sigma_cd {mpa('crack_damage_pa')}, {s['cracks']['total']} cracks; {files}"
+        f"sigma_cd {mpa('crack_damage_pa')}, {s['cracks']} cracks; {files}"
     )
 
 

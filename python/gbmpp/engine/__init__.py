@@ -14,8 +14,22 @@ from gbmpp.engine.simulation import (
     SimulationError,
     has_openmp,
 )
+from gbmpp.engine.vocabulary import (
+    CRACK_COUNTS,
+    BondState,
+    CrackFamily,
+    CrackMode,
+    JointState,
+    count_cracks,
+)
 
 __all__ = [
+    "CRACK_COUNTS",
+    "BondState",
+    "CrackFamily",
+    "CrackMode",
+    "JointState",
+    "count_cracks",
     "MAX_STEPS",
     "MAX_THREADS",
     "ParallelBond",

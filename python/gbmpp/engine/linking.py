@@ -8,10 +8,8 @@ import numpy as np
 from gbmpp import _core
 from gbmpp.engine.convert import ArrayLike, real
 from gbmpp.engine.links import ParallelBond, SmoothJoint
+from gbmpp.engine.vocabulary import count_cracks
 from gbmpp.util.validate import float_array, tag_array
-
-FAMILIES = ("parallel_bond", "smooth_joint")
-MODES = {1: "tension", 2: "shear"}
 
 
 class LinkTables:
@@ -122,16 +120,13 @@ class LinkTables:
         return dict(self._core.bonds())
 
     def cracks(self) -> dict[str, np.ndarray]:
-        """Crack events as numpy columns: step, time, x, y, tag_a, tag_b, family (0 parallel bond,
-        1 smooth joint), mode (1 tension, 2 shear), angle of the crack line [rad], grain and
-        mineral ids of both particles, energy released [J]."""
+        """Crack events as numpy columns: step, time [s], x, y [m], tag_a, tag_b, family
+        (CrackFamily), mode (CrackMode), angle of the crack line [rad], grain and mineral ids of
+        both particles, energy released [J]."""
         return dict(self._core.cracks())
 
     def crack_counts(self) -> dict[str, int]:
-        """Number of cracks so far by family and mode, e.g. ``parallel_bond_tension``."""
+        """Cracks so far: every count of gbmpp.engine.vocabulary.CRACK_COUNTS (``cracks``,
+        ``cracks_shear``, ``cracks_smooth_joint``, ``cracks_smooth_joint_shear``, ...)."""
         c = self._core.cracks()
-        out = {"total": int(len(c["step"]))}
-        for f, fam in enumerate(FAMILIES):
-            for m, mode in MODES.items():
-                out[f"{fam}_{mode}"] = int(np.count_nonzero((c["family"] == f) & (c["mode"] == m)))
-        return out
+        return count_cracks(c["family"], c["mode"])

@@ -16,6 +16,7 @@ import numpy as np
 from gbmpp.engine import read_h5, write_h5
 from gbmpp.genesis import Specimen
 from gbmpp.io import vtk
+from gbmpp.io.legacy import upgrade_history, upgrade_summary
 from gbmpp.viz.report import plot_report
 
 
@@ -94,7 +95,7 @@ class TestResult:
             raise ValueError(f"{path} is an HDF5 file but not gbmpp results")
         history = {k.split("/", 1)[1]: v for k, v in data.items() if k.startswith("history/")}
         cracks = {k.split("/", 1)[1]: v for k, v in data.items() if k.startswith("cracks/")}
-        return cls(json.loads(attrs["summary"]), history, cracks)
+        return cls(upgrade_summary(json.loads(attrs["summary"])), upgrade_history(history), cracks)
 
     @classmethod
     def load(cls, out: str | Path) -> TestResult:
@@ -110,8 +111,9 @@ class TestResult:
             ) from None
         except (json.JSONDecodeError, ValueError) as err:
             raise ValueError(f"{out} holds a damaged result file: {err}") from None
+        summary = upgrade_summary(summary)
         _check_summary(summary, out / "summary.json")
-        return cls(summary, history, cracks)
+        return cls(summary, upgrade_history(history), cracks)
 
 
 def _check_summary(summary: Any, path: Path) -> None:
@@ -122,13 +124,12 @@ def _check_summary(summary: Any, path: Path) -> None:
         and isinstance(summary.get("rock"), str)
         and isinstance(summary.get("thresholds"), dict)
         and isinstance(summary["thresholds"].get("peak_stress"), int | float)
-        and isinstance(summary.get("cracks"), dict)
-        and isinstance(summary["cracks"].get("total"), int)
+        and isinstance(summary.get("cracks"), int)
     )
     if not ok:
         raise ValueError(
             f"{path} is not a gbmpp test summary: it needs test, rock, "
-            "thresholds.peak_stress and cracks.total"
+            "thresholds.peak_stress and cracks"
         )
 
 

@@ -11,6 +11,7 @@ import numpy as np
 
 from gbmpp.engine import Simulation
 from gbmpp.genesis import Specimen
+from gbmpp.io.legacy import CRACK_COUNTS_0_1, HISTORY_0_1, renamed
 from gbmpp.io.specimen_file import read_test_file, write_test_file
 from gbmpp.protocols.platens import HISTORY_KEYS, Loading
 from gbmpp.protocols.state import TestState
@@ -76,8 +77,17 @@ def _state(
         int(lm["start_step"]),
         side,
     )
-    load.crack_base = {k: int(v) for k, v in lm["crack_base"].items()}
-    load.history = {k: data[f"protocol/history/{k}"].tolist() for k in HISTORY_KEYS}
+    # a 0.1.0 file names the crack counts and history columns as 0.1.0 did (gbmpp.io.legacy)
+    load.crack_base = renamed({k: int(v) for k, v in lm["crack_base"].items()}, CRACK_COUNTS_0_1)
+    stored = renamed(
+        {
+            k[len("protocol/history/") :]: v
+            for k, v in data.items()
+            if k.startswith("protocol/history/")
+        },
+        HISTORY_0_1,
+    )
+    load.history = {k: stored[k].tolist() for k in HISTORY_KEYS}
     for k, strain in enumerate(lm["snapshot_strains"]):
         prefix = f"protocol/snapshots/{k:04d}/"
         load.snapshots.append(

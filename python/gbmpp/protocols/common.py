@@ -11,6 +11,7 @@ import numpy as np
 
 from gbmpp._version import __version__
 from gbmpp.analysis.quasi_static import quasi_static
+from gbmpp.engine.vocabulary import count_cracks
 from gbmpp.genesis import Specimen
 from gbmpp.io import TestResult
 from gbmpp.protocols.platens import Loading
@@ -105,7 +106,6 @@ def base_summary(
 ) -> dict[str, Any]:
     """The summary fields every test has (SI units); each protocol adds its own."""
     spec, load, test = state.spec, state.load, state.test
-    fam, mode = cracks["family"], cracks["mode"]
     return {
         "test": test,
         "rock": spec.rock.name,
@@ -116,13 +116,7 @@ def base_summary(
         "n_joints": spec.n_joints,  # at genesis
         "heterogeneity_index": spec.heterogeneity_index,
         "mean_grain_size_m": spec.mean_grain_size,
-        "cracks": {
-            "total": int(len(fam)),
-            "tensile": int(np.sum(mode == 1)),
-            "shear": int(np.sum(mode == 2)),
-            "intragrain": int(np.sum(fam == 0)),
-            "grain_boundary": int(np.sum(fam == 1)),
-        },
+        **count_cracks(cracks["family"], cracks["mode"]),  # cracks, cracks_shear, ...
         "strain_rate_per_s": state.params["strain_rate"],
         "stop": reason,
         "steps": int(load.sim.step - load.start_step),

@@ -18,7 +18,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from gbmpp.engine import Simulation
+from gbmpp.engine.vocabulary import BY_FAMILY_AND_MODE
 
+# the history's columns (docs/vocabulary.md gives their units); crack counts by family and mode
 HISTORY_KEYS = (
     "step",
     "time",
@@ -30,10 +32,7 @@ HISTORY_KEYS = (
     "platen_imbalance",
     "kinetic_energy",
     "cracks",
-    "cracks_pb_tension",
-    "cracks_pb_shear",
-    "cracks_sj_tension",
-    "cracks_sj_shear",
+    *BY_FAMILY_AND_MODE,
 )
 
 
@@ -90,14 +89,8 @@ class Loading:
             ),
         }
         row["volumetric_strain"] = row["axial_strain"] + row["lateral_strain"]
-        c = {k: v - self.crack_base.get(k, 0) for k, v in sim.crack_counts().items()}
-        row.update(
-            cracks=c["total"],
-            cracks_pb_tension=c["parallel_bond_tension"],
-            cracks_pb_shear=c["parallel_bond_shear"],
-            cracks_sj_tension=c["smooth_joint_tension"],
-            cracks_sj_shear=c["smooth_joint_shear"],
-        )
+        # cracks since loading began (a biaxial test's consolidation ones are its crack_base)
+        row |= {k: v - self.crack_base.get(k, 0) for k, v in sim.crack_counts().items()}
         for k in HISTORY_KEYS:
             self.history[k].append(float(row[k]))
         return row

@@ -50,17 +50,17 @@ STUDY_COLUMNS = (
     "ci_lsr_area_pa",
     "ci_cvs_pa",
     "ci_crack_fraction_pa",
-    "cd_pa",
+    "cd_volumetric_pa",
     "cd_axisymmetric_pa",
     "tensile_strength_pa",
-    "cracks_at_peak_intragrain",
-    "cracks_at_peak_grain_boundary",
-    "cracks_intragrain",
-    "cracks_grain_boundary",
+    "cracks_at_peak_parallel_bond",
+    "cracks_at_peak_smooth_joint",
+    "cracks_parallel_bond",
+    "cracks_smooth_joint",
 )
 FITTED = (
     "ci_lsr_pa",
-    "cd_pa",
+    "cd_volumetric_pa",
     "cd_axisymmetric_pa",
     "peak_stress_pa",
     "youngs_modulus_pa",
@@ -226,17 +226,17 @@ _MD_UCS = (
     ("n_joints", "grain-boundary contacts", 1.0),
     ("peak_stress_pa", "σc, MPa", 1e6),
     ("ci_lsr_pa", "σci LSR, MPa", 1e6),
-    ("cd_pa", "σcd (ε_a + ε_l), MPa", 1e6),
+    ("cd_volumetric_pa", "σcd (ε_a + ε_l), MPa", 1e6),
     ("cd_axisymmetric_pa", "σcd (ε_a + 2ε_l), MPa", 1e6),
     ("youngs_modulus_pa", "E, GPa", 1e9),
     ("poisson_ratio", "ν", 1.0),
-    ("cracks_at_peak_intragrain", "intragrain cracks at peak", 1.0),
-    ("cracks_at_peak_grain_boundary", "grain-boundary cracks at peak", 1.0),
+    ("cracks_at_peak_parallel_bond", "intragrain cracks at peak", 1.0),
+    ("cracks_at_peak_smooth_joint", "grain-boundary cracks at peak", 1.0),
 )
 _MD_BTS = (
     ("H", "H (realised)", 1.0),
     ("tensile_strength_pa", "BTS, MPa", 1e6),
-    ("cracks_grain_boundary", "grain-boundary cracks", 1.0),
+    ("cracks_smooth_joint", "grain-boundary cracks", 1.0),
 )
 
 

@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from gbmpp.engine import CRACK_COUNTS, CrackFamily, CrackMode
 from gbmpp.genesis import DEFAULT_DIAMETER, DEFAULT_HEIGHT, DEFAULT_WIDTH, make_specimen
 from gbmpp.protocols import NAMES, protocol
 from gbmpp.rocks import Rock
@@ -91,19 +92,19 @@ def result_row(
         "ci_lsr_area_pa": th.get("ci_lsr_area", math.nan),
         "ci_cvs_pa": th.get("ci_cvs", math.nan),
         "ci_crack_fraction_pa": th.get("ci_crack_fraction", math.nan),
-        "cd_pa": th.get("cd_volumetric", math.nan),
+        "cd_volumetric_pa": th.get("cd_volumetric", math.nan),
         "cd_axisymmetric_pa": th.get("cd_axisymmetric", math.nan),
         "tensile_strength_pa": summary.get("tensile_strength_pa", math.nan),
         "max_stress_pa": summary.get("max_stress_pa", summary["peak_stress_pa"]),
-        "cracks_total": summary["cracks"]["total"],
-        "cracks_intragrain": summary["cracks"]["intragrain"],
-        "cracks_grain_boundary": summary["cracks"]["grain_boundary"],
-        "cracks_tensile": summary["cracks"]["tensile"],
-        "cracks_shear": summary["cracks"]["shear"],
-        "cracks_at_peak_intragrain": at_peak("cracks_pb_tension", "cracks_pb_shear"),
-        "cracks_at_peak_grain_boundary": at_peak("cracks_sj_tension", "cracks_sj_shear"),
-        "cracks_at_peak_tensile": at_peak("cracks_pb_tension", "cracks_sj_tension"),
-        "cracks_at_peak_shear": at_peak("cracks_pb_shear", "cracks_sj_shear"),
+        **{k: summary[k] for k in CRACK_COUNTS},
+        **{
+            f"cracks_at_peak_{f.name}": at_peak(*(f"cracks_{f.name}_{m.name}" for m in CrackMode))
+            for f in CrackFamily
+        },
+        **{
+            f"cracks_at_peak_{m.name}": at_peak(*(f"cracks_{f.name}_{m.name}" for f in CrackFamily))
+            for m in CrackMode
+        },
         "steps": summary["steps"],
         "wall_time_s": summary["wall_time_s"],
     }

@@ -10,7 +10,14 @@ import numpy as np
 from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
 
+from gbmpp.engine import CrackFamily, CrackMode
 from gbmpp.genesis import Specimen
+
+# what each link family is in a grain-based specimen
+LINK_LABELS = {
+    CrackFamily.parallel_bond: "parallel bond (intragrain)",
+    CrackFamily.smooth_joint: "smooth joint (grain boundary)",
+}
 
 
 class Result(Protocol):
@@ -72,13 +79,10 @@ def report_figure(res: Result) -> Figure:
     a.set_ylabel("volumetric strain ε_a + ε_l [10⁻³]")
     a.set_title("volumetric strain (reversal = σcd)", fontsize=9)
     a = ax[1, 0]
-    for key, label in (
-        ("cracks_pb_tension", "parallel bond, tension"),
-        ("cracks_pb_shear", "parallel bond, shear"),
-        ("cracks_sj_tension", "smooth joint, tension"),
-        ("cracks_sj_shear", "smooth joint, shear"),
-    ):
-        a.plot(ea, h[key], label=label)
+    for family in CrackFamily:
+        for mode in CrackMode:
+            label = f"{LINK_LABELS[family]}, {mode.name}"
+            a.plot(ea, h[f"cracks_{family.name}_{mode.name}"], label=label)
     a.plot(ea, h["cracks"], "k-", lw=1.5, label="total")
     a.set_xlabel("axial strain [10⁻³]")
     a.set_ylabel("cracks")
@@ -101,13 +105,18 @@ def report_figure(res: Result) -> Figure:
         a.set_ylim(0, spec.outline.height * 1e3)
     c = res.cracks
     if len(c["x"]):
-        for fam, colour, label in ((0, "tab:red", "intragrain"), (1, "tab:blue", "boundary")):
-            sel = c["family"] == fam
-            a.scatter(c["x"][sel] * 1e3, c["y"][sel] * 1e3, s=2, c=colour, label=label)
+        for family, colour in (
+            (CrackFamily.parallel_bond, "tab:red"),
+            (CrackFamily.smooth_joint, "tab:blue"),
+        ):
+            sel = c["family"] == family
+            a.scatter(
+                c["x"][sel] * 1e3, c["y"][sel] * 1e3, s=2, c=colour, label=LINK_LABELS[family]
+            )
         a.legend(fontsize=7, loc="upper right")
     a.set_aspect("equal")
     a.set_xlabel("x [mm]")
     a.set_ylabel("y [mm]")
-    a.set_title(f"crack map: {s['cracks']['total']} cracks", fontsize=9)
+    a.set_title(f"crack map: {s['cracks']} cracks", fontsize=9)
     fig.tight_layout()
     return fig

@@ -29,7 +29,7 @@ def study_figure(summary: Mapping[str, Any]) -> Figure:
     ax = fig.subplots(1, 3)
     for q, label, colour in (
         ("peak_stress_pa", "σc", "k"),
-        ("cd_pa", "σcd (ε_a + ε_l)", "tab:red"),
+        ("cd_volumetric_pa", "σcd (ε_a + ε_l)", "tab:red"),
         ("cd_axisymmetric_pa", "σcd (ε_a + 2ε_l)", "tab:pink"),
         ("ci_lsr_pa", "σci (LSR)", "tab:blue"),
     ):
@@ -49,8 +49,8 @@ def study_figure(summary: Mapping[str, Any]) -> Figure:
     ax[1].errorbar(h, y, yerr=ys, xerr=hs, fmt="s", color="tab:green", capsize=3)
     ax[1].set(xlabel="H (realised)", ylabel="E, GPa", title="Young's modulus")
     for q, label, colour in (
-        ("cracks_at_peak_intragrain", "intragrain", "tab:orange"),
-        ("cracks_at_peak_grain_boundary", "grain boundary", "tab:purple"),
+        ("cracks_at_peak_parallel_bond", "intragrain", "tab:orange"),
+        ("cracks_at_peak_smooth_joint", "grain boundary", "tab:purple"),
     ):
         y = np.array([c[q] for c in cases])
         ys = np.array([c[f"{q}_sd"] for c in cases])
