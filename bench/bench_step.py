@@ -118,7 +118,7 @@ def main() -> None:
     for name, make, what, count in scenes:
         for threads in (1, 2):
             sim = make(args.nx, args.ny, threads)
-            sim._core.track_energy = args.energy
+            sim.track_energy = args.energy
             rate = measure(sim, args.steps, args.warmup)
             print(
                 f"{name} N={sim.n_particles} threads={threads} steps={args.steps} "

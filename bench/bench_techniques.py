@@ -29,7 +29,7 @@ def sort_ablation(steps: int) -> None:
         pos = lattice(2 * side, side // 2, 1e-3)
         pos = pos[np.random.default_rng(0).permutation(len(pos))]
         sim = bonded_discs(pos, 1e-3, 1, 1e-6)
-        sim._core.track_energy = False
+        sim.track_energy = False
         before = measure(sim, steps, 100)
         sim.sort_spatially()
         after = measure(sim, steps, 100)
@@ -57,13 +57,13 @@ def specimen_runs(path: Path, steps: int) -> None:
     for skin in (0.05, 0.1, 0.2, 0.4, 0.8):
         sim = loaded_specimen(path, 2, skin)
         sim.run(500)
-        r0 = sim._core.n_rebuilds
+        r0 = sim.n_rebuilds
         t0 = time.perf_counter()
         sim.run(steps)
         rate = sim.n_particles * steps / (time.perf_counter() - t0)
         print(
             f"skin {skin:4.2f} R_min  {rate / 1e6:6.2f} M particle-steps/s, "
-            f"{sim._core.n_rebuilds - r0} rebuilds in {steps} steps",
+            f"{sim.n_rebuilds - r0} rebuilds in {steps} steps",
             flush=True,
         )
     for threads in (1, 2):

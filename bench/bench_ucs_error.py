@@ -54,14 +54,14 @@ def run(
 ) -> dict[str, float]:
     spec = load_specimen(path, threads=threads)
     sim = spec.sim
-    sim._core.safety = safety
+    sim.safety = safety
     sim.damping = damping
-    rho = np.array(sim._core.densities)
+    rho = np.array(sim.densities)
     if density.startswith("uniform"):
-        sim._core.set_density(rho * float(density.split("x")[1]))
+        sim.set_density(rho * float(density.split("x")[1]))
     elif density == "pfc":
         r = np.array(sim.radii)
-        sim._core.set_density(rho * (r.max() / r) ** 2)
+        sim.set_density(rho * (r.max() / r) ** 2)
     t0 = time.perf_counter()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the notes are reported in the table instead

@@ -52,7 +52,7 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=3000)
     args = ap.parse_args()
     sim = bonded_scene(args.nx, args.ny, 1)
-    sim._core.track_energy = False
+    sim.track_energy = False
     rate = measure(sim, args.steps, 300)
     n = sim.n_particles
     nc = len(sim.contacts()["fn"])

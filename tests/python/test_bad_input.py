@@ -93,7 +93,7 @@ def test_indices_are_checked(sim):
     with pytest.raises(IndexError, match=r"particle row 7 is out of range"):
         sim.fix([7])
     with pytest.raises(ValueError, match=r"tag 99 does not name a particle"):
-        sim._core.index_of(99)
+        sim.index_of(99)
 
 
 def test_run_without_particles_or_contact_model():

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from conftest import small_rock
 
-from gbmpp import _core
+from gbmpp.engine import Simulation
 from gbmpp.genesis.specimen import make_specimen
 from gbmpp.io.specimen_file import load_specimen, save_specimen
 from gbmpp.protocols import (
@@ -22,6 +22,7 @@ from gbmpp.protocols import (
     ucs,
     write_checkpoint,
 )
+from gbmpp.protocols.ucs import start_ucs
 
 FAST = {"strain_rate": 4.0, "max_strain": 0.003, "chunk": 100, "ramp_steps": 500}
 
@@ -75,11 +76,9 @@ def test_specimen_round_trip(specimen_file):
     back.sim.run(150)
     mid = back.sim.step
     write_checkpoint_state = path.with_name("mid.h5")
-    _core.checkpoint_write(str(write_checkpoint_state), back.sim._core, {}, {"format": "x"})
-    from gbmpp.engine import Simulation
-
+    back.sim.save_checkpoint(write_checkpoint_state, {}, {"format": "x"})
     again = Simulation()
-    _core.checkpoint_read(str(write_checkpoint_state), again._core)
+    again.load_checkpoint(write_checkpoint_state)
     assert again.step == mid
     again.run(150)
     _assert_same(_engine_arrays(again), _engine_arrays(spec2.sim))
@@ -128,14 +127,12 @@ def test_biaxial_interrupted_in_consolidation_resumes(specimen_file, tmp_path):
 def test_checkpoint_write_is_atomic_and_damage_is_reported(specimen_file, tmp_path):
     path, _ = specimen_file
     spec = load_specimen(path)
-    from gbmpp.protocols.ucs import start_ucs
-
     state = start_ucs(spec, **{k: v for k, v in FAST.items()}, stop_fraction=0.8, snapshots=())
     ckpt = write_checkpoint(tmp_path / "c.h5", state)
     good = ckpt.read_bytes()
     # a failed write (a dataset the engine refuses) leaves the previous file as it was
     with pytest.raises(ValueError, match="engine/"):
-        _core.checkpoint_write(str(ckpt), spec.sim._core, {"engine/x": np.zeros(1)}, {})
+        spec.sim.save_checkpoint(ckpt, {"engine/x": np.zeros(1)}, {})
     assert ckpt.read_bytes() == good
     assert read_checkpoint(ckpt).load.height0 == state.load.height0
     truncated = tmp_path / "truncated.h5"

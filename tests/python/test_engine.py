@@ -146,7 +146,7 @@ def test_spatial_sort_keeps_every_tag_and_its_forces():
 
     assert local(x) < 0.05
     sim.sort_spatially()
-    sim._core.refresh()
+    sim.refresh()
     tags2 = np.array(sim.tags)
     assert sorted(tags2) == sorted(tags)
     for t, p, f in zip(tags2, np.array(sim.positions), np.array(sim.forces), strict=True):

@@ -33,7 +33,8 @@ def test_two_minerals_closed_form():
 
 
 def test_reference_worked_example():
-    # ../shared/reference/science.md §1.3: d̄_N = 2.10 mm and a between-mineral CV of 0.30
+    # the LdB mineral table with one size per mineral (docs/theory.md, "Heterogeneity index"):
+    # d̄_N = 2.10 mm and a between-mineral CV of 0.30, worked by hand
     phi, d = [0.27, 0.38, 0.31, 0.04], [3.0 * MM, 2.5 * MM, 2.0 * MM, 1.0 * MM]
     h = heterogeneity(phi, d, [0.0] * 4, 1.0 * MM, 3.0 * MM)
     assert h["mean_grain_size_m"] == pytest.approx(2.10 * MM, abs=0.005 * MM)

@@ -209,7 +209,7 @@ def test_free_jointed_pair_conserves_momentum_and_energy():
     # a tenth of the limit: the Verlet band, O((ωΔt)²), is then ~1e-4 of the energy
     sim.timestep = 0.1 * sim.stability_limit()
     m = np.array(sim.masses)
-    inertia = np.array(sim._core.inertias)
+    inertia = np.array(sim.inertias)
 
     def momenta():
         x, u = np.array(sim.positions), np.array(sim.velocities)
@@ -280,7 +280,7 @@ def two_grain_block(nx=12, ny=12):
     sim.set_linear(kn=1e9, ks=4e8, fric=0.5)
     tags = np.array(sim.tags)
     grain = (gx.ravel() >= nx // 2).astype(int)
-    a, b = (np.asarray(x) for x in sim._core.pairs_within_gap(1e-9))
+    a, b = sim.pairs_within_gap(1e-9)
     inside = grain[a] == grain[b]
     sim.add_parallel_bonds(
         a[inside], b[inside], gbmpp.ParallelBond(pb_kn=1e12, pb_ks=4e11, pb_ten=50e6, pb_coh=100e6)

@@ -71,7 +71,7 @@ def strained_lattice(kind: str, ks_over_kn: float):
     sim.add_discs(x0, R, 2600.0)
     sim.set_linear(kn=1e9, ks=4e8)
     ks = ks_over_kn * KN
-    a, b = (np.asarray(v) for v in sim._core.pairs_within_gap(2e-4 * R))
+    a, b = sim.pairs_within_gap(2e-4 * R)
     if kind == "bond":
         sim.add_parallel_bonds(
             a, b, gbmpp.ParallelBond(pb_kn=KN, pb_ks=ks, pb_ten=1e12, pb_coh=1e12)

@@ -32,7 +32,7 @@ def link_table(spec):
 
 def rows(spec, tags):
     """Current rows of tags (the specimen's rows are sorted in space, so tags are not rows)."""
-    return np.asarray(spec.sim._core.rows_of(np.asarray(tags).tolist()))
+    return spec.sim.rows_of(tags)
 
 
 def test_every_contact_is_a_bond_xor_a_joint(spec):
@@ -42,7 +42,7 @@ def test_every_contact_is_a_bond_xor_a_joint(spec):
     assert bonds.isdisjoint(joints)
     assert len(bonds) == len(b["tag_a"]) and len(joints) == len(j["tag_a"])
     # every pair within the bond gap got one of them: none is left to link
-    left = spec.sim._core.pairs_within_gap(BOND_GAP * spec.rock.radius_min)[0]
+    left = spec.sim.pairs_within_gap(BOND_GAP * spec.rock.radius_min)[0]
     assert len(left) == 0
     grain = np.array(spec.sim.grains)
     assert np.all(grain[rows(spec, b["tag_a"])] == grain[rows(spec, b["tag_b"])])

@@ -24,7 +24,7 @@ def _install_bonds(sim: gbmpp.Simulation, emod: float, contrast: float = 1.0) ->
     """Bond every lattice neighbour (gap 0.1 × pitch); bonds with both discs in the upper half
     get `contrast` × emod."""
     pos = np.array(sim.positions)
-    a, b = sim._core.pairs_within_gap(0.1 * SPACING + 1e-6)
+    a, b = sim.pairs_within_gap(0.1 * SPACING + 1e-6)
     a, b = np.asarray(a), np.asarray(b)
     upper = (pos[a, 1] > pos[:, 1].mean()) & (pos[b, 1] > pos[:, 1].mean())
     for mask, e in ((~upper, emod), (upper, contrast * emod)):

@@ -174,6 +174,10 @@ def test_fit_line_closed_form():
         ({"tests": ["biaxial"]}, r"needs \[biaxial\] confinement"),
         ({"specimen": {"width": -1}}, r"specimen.width = -1 is not allowed"),
         ({"rock": "granite"}, r"unknown rock 'granite'"),
+        # a protocol argument that does not exist is refused when the file is read, not in a
+        # worker after the genesis
+        ({"ucs": {"strain_rat": 2.0}}, r"\[ucs\]: unknown key\(s\) \['strain_rat'\]"),
+        ({"cases": [{"name": "a", "spred": 0.1}]}, r"cases\[0\]: unknown key\(s\) \['spred'\]"),
     ],
 )
 def test_bad_sweep_files(data, match):

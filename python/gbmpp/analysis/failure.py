@@ -2,9 +2,9 @@
 
 A Brazilian disc that splits along weak grain boundaries between strong grains can go on
 carrying load after the split: its two halves are crushed between the platens, and the load may
-climb past the splitting load (measured: a first drop at 9.9 MPa, then 25.5 MPa before the
-test's post-peak stop). The tensile strength is the splitting load, the first failure, not that
-later maximum (ISRM 1978: the load at failure).
+climb past the splitting load (docs/theory.md, "Figures behind the code"). The tensile strength
+is the splitting load, the first failure, not that later maximum (ISRM 1978: the load at
+failure).
 
 ``first_failure`` takes the first running maximum of the stress after which the stress falls by
 at least ``drop`` (a fraction of that maximum) before rising above it again, counting only
@@ -12,8 +12,7 @@ maxima reached once the specimen has cracked: an uncracked, elastic specimen can
 dip before the first crack is the loading's dynamic noise. Without such a drop it is the overall
 maximum. The default drop, 5 %, is 2.8 times the largest dip of the loading branch before
 failure on the calibrated LdB disc (1.8 %, seed 1, from its first cracks' bursts) and a quarter
-of the drop that ends the test (``stop_fraction`` 0.8).
-"""
+of the drop that ends the test (``stop_fraction`` 0.8)."""
 
 from __future__ import annotations
 

@@ -12,7 +12,7 @@ KINETIC_LIMIT = 1e-3  # kinetic energy / elastic work σε/2·V at peak
 
 def loaded(h: dict[str, np.ndarray], peak: int) -> np.ndarray:
     """Samples before peak between 20 % (after the ramp's transient) and 90 % of peak (before
-    the failure's own dynamics: measured 0.02 % median, 5–7 % spikes at peak at any rate)."""
+    the failure's own dynamics, whose spikes at the peak come at any rate)."""
     s = h["axial_stress"]
     idx = np.arange(len(s))
     return (idx <= peak) & (s >= 0.2 * s[peak]) & (s <= 0.9 * s[peak])
@@ -20,8 +20,8 @@ def loaded(h: dict[str, np.ndarray], peak: int) -> np.ndarray:
 
 def imbalance(h: dict[str, np.ndarray], peak: int) -> dict[str, float] | None:
     """Platen force imbalance over 20–90 % of peak: the 95th percentile is the quasi-static
-    measure; single samples right after a crack event spike (measured 1.4–4 % at 0.5 and 2 /s
-    alike, median 4e-5–5e-4), so the maximum is reported but not judged."""
+    measure; single samples right after a crack event spike whatever the rate, so the maximum
+    is reported but not judged (docs/theory.md, "Figures behind the code")."""
     sel = loaded(h, peak)
     return spread(h["platen_imbalance"][sel])
 
@@ -61,8 +61,7 @@ def quasi_static(h: dict[str, np.ndarray], peak: int, volume: float) -> list[str
 def kinetic_ratio(h: dict[str, np.ndarray], peak: int, volume: float) -> dict[str, float] | None:
     """Kinetic energy over the elastic work ½σεV over 20–90 % of peak. Judged like the platen
     imbalance, by the 95th percentile: the sample at the peak itself carries the energy of the
-    cracks forming there (measured 1.6e-3 on a Brazilian disc whose pre-peak median is 3e-6 and
-    95th percentile 7.6e-5)."""
+    cracks forming there."""
     sel = loaded(h, peak)
     work = 0.5 * h["axial_stress"][sel] * h["axial_strain"][sel] * volume
     good = work > 0

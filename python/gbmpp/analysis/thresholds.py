@@ -1,6 +1,7 @@
-"""Elastic constants and crack thresholds from a compression history
-(../shared/reference/science.md §4). Sign convention: compression positive, so lateral
-extension is a negative lateral strain and dilation lowers the volumetric strain. 2D: the
+"""Elastic constants and crack thresholds from a compression history (Martin & Chandler 1994,
+Nicksiar & Martin 2012; docs/theory.md gives the definitions in full). Sign convention:
+compression positive, so lateral extension is a negative lateral strain and dilation lowers the
+volumetric strain. 2D: the
 volumetric strain is ε_v = ε_a + ε_l and the elastic one ε_v,el = (1 − ν)(σ1 + σ3)/E, so at
 constant σ3 its increment is (1 − ν)Δσ1/E.
 
@@ -13,7 +14,7 @@ Every method's value is reported under its name:
 - ``ci_lsr`` — lateral strain response (Nicksiar & Martin 2012): the chord from the origin to
   the point at the laboratory's σcd (``cd_axisymmetric``) on σ1–ε_l; CI at the largest
   lateral-strain departure from it. ``ci_lsr_area`` draws the chord to the 2D ``cd_volumetric``
-  instead (gbmpp until 2026-12-14; docs/theory.md).
+  instead (an earlier default; docs/theory.md).
 - ``ci_cvs`` — crack volumetric strain (Martin & Chandler 1994): ε_v,crack = ε_v − ε_v,el; CI
   at the end of its flat portion, where it first departs from its level (the mean over 5–15 %
   of peak, past the platens' seating transient) by more than a fraction (default 2 %) of its

@@ -1,11 +1,9 @@
 """``make demo``: the Lac du Bonnet granite UCS test with its report.
 
 Builds a 50 × 100 mm LdB specimen (about 20,000 discs, 1,300 grains; the calibrated preset),
-loads it between frictionless platens at the UCS defaults (2/s, timestep safety 0.95, damping
-0.3; halving the rate moved the first calibrated preset's UCS by 2.8 %) to 80 % post-peak, and
-writes out/demo/: the specimen picture, summary.json, results.h5, history.csv, cracks.csv,
-report.png and vtk/.
-"""
+loads it between frictionless platens at the UCS defaults (gbmpp.protocols.ucs) to 80 % post-
+peak, and writes out/demo/: the specimen picture, summary.json, results.h5, history.csv,
+cracks.csv, report.png and vtk/."""
 
 from __future__ import annotations
 

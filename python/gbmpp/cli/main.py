@@ -45,8 +45,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--strain-rate",
         type=positive,
         default=DEFAULT_STRAIN_RATE,
-        help=f"1/s (default {DEFAULT_STRAIN_RATE:g}; halving it moves the LdB "
-        "preset's UCS by 4.2 %%, bench/RESULTS.md)",
+        help=f"axial strain rate, 1/s (default {DEFAULT_STRAIN_RATE:g}; lower is closer to "
+        "quasi-static and slower in proportion)",
     )
     p.add_argument(
         "--stop",

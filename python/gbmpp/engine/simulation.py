@@ -196,8 +196,9 @@ class Simulation(LinkTables):
 
     @property
     def track_energy(self) -> bool:
-        """Accumulate work, dissipation and strain energy every step (costs 10–25 % of a step;
-        the motion is the same either way)."""
+        """Accumulate work, dissipation and strain energy every step. It costs time (bench/
+        RESULTS.md gives the figure) and changes no motion: leave it off unless the energies
+        are read."""
         return self._core.track_energy
 
     @track_energy.setter
@@ -223,9 +224,9 @@ class Simulation(LinkTables):
         self._core.set_timestep(real("timestep", dt))
 
     def sort_spatially(self) -> None:
-        """Reorder the particle rows along a Morton curve so neighbours sit close in memory
-        (1.5× faster stepping at 10k discs, 2.8× at 90k). Tags, contact history, bonds and
-        joints are kept; rows change, so take row indices and views again."""
+        """Reorder the particle rows along a Morton curve so neighbours sit close in memory (the
+        step then hits the cache; bench/RESULTS.md gives the speed-up against N). Tags, contact
+        history, bonds and joints are kept; rows change, so take row indices and views again."""
         self._core.sort_spatially()
 
     def refresh(self) -> None:

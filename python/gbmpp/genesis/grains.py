@@ -203,7 +203,7 @@ def build_grains(
 ) -> GrainStructure:
     """Grain polygons over `outline` for `rock`; deterministic for a seed. threads: for the
     grain-disc packing (default all cores; a process-pool worker must pass its share, or its
-    OpenMP threads oversubscribe the cores: 10x slower steps measured). packing_cache: a folder
+    OpenMP threads oversubscribe the cores and every step slows many-fold). packing_cache: a folder
     for the grain-disc packing (gbmpp.genesis.cache), the same structure with or without it."""
     if method not in METHODS:
         raise ValueError(f"grain method = {method!r} is not allowed: use one of {METHODS}")
@@ -321,8 +321,8 @@ def _match_fractions(
     rock: Rock, mineral: np.ndarray, area: np.ndarray, size: np.ndarray, tol: float = 0.005
 ) -> int:
     """Relabel a few grains, in place, until every mineral's area fraction is within `tol` of
-    its target. The dual gives small grains a larger share of the voids (measured on LdB:
-    quartz +3.3 %, biotite +1.7 %, plagioclase −3.4 %), and a finite specimen samples the grain
+    its target. The dual gives small grains a larger share of the voids (docs/theory.md, "Figures
+    behind the code"), and a finite specimen samples the grain
     packing: each move takes the grain of the most over-represented mineral whose size lies in
     the most under-represented mineral's range and whose area best matches the gap. Returns the
     number of grains moved."""

@@ -205,7 +205,7 @@ def _fix_floaters(sim: Simulation, floaters: np.ndarray, lo: np.ndarray, hi: np.
     for f in found:
         i = floaters[f]
         # contacts at about the genesis overlap; against a wall 10× less, since the wall stress
-        # was just brought to σ0 (measured: +6 % on a 737-disc box at 1e-6)
+        # was just brought to σ0 and the genesis overlap there would raise it again
         grow = 1e-7 if np.any(idx[f, trios[best[f]]] >= n) else 1e-6
         new_p, new_r = p[f, best[f]], rho[f, best[f]] * (1 + grow)
         near = np.array(tree.query_ball_point(new_p, new_r + reach), dtype=np.int64)
@@ -306,7 +306,7 @@ def pack_box(
     # 3. floaters: wedge each into its cage (moved and grown to touch three neighbours); the few
     #    that cannot be wedged (against a wall, no fitting cage) are left. This is the last step
     #    before bonding: relaxing a near-jamming packing afterwards turns other discs into
-    #    rattlers (measured: 128 floaters → 18 after wedging → 91 after 2,000 more steps)
+    #    rattlers (docs/theory.md, "Figures behind the code")
     for _ in range(6):  # later passes take the ones refused for a neighbour wedged before
         floaters = np.flatnonzero(_contact_counts(sim) < MIN_CONTACTS)
         if len(floaters) <= 0.01 * n:

@@ -209,8 +209,8 @@ def make_specimen(
     # set spec.sim.track_energy = True to have them
     sim.track_energy = False
     first = sim.add_discs(pos, rad, np.array([rock.minerals[k].density for k in mineral]))[0]
-    # rows along a Morton curve: neighbours close in memory (1.5x faster steps at 10k discs);
-    # the per-disc arrays follow the new row order
+    # rows along a Morton curve: neighbours close in memory (faster steps); the per-disc
+    # arrays follow the new row order
     sim.sort_spatially()
     tags = np.array(sim.tags)
     order = tags - first

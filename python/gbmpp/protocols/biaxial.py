@@ -156,8 +156,8 @@ def finish_biaxial(state: TestState, reason: str) -> TestResult:
         confinement=confinement,
     )
     notes = quasi_static_notes(h, th.peak_index, spec)
-    # like the platen imbalance, single samples right after a crack event spike (measured 5 %
-    # once, 0.2–0.3 % otherwise): the 95th percentile is judged, the maximum reported
+    # like the platen imbalance, single samples right after a crack event spike: the 95th
+    # percentile is judged, the maximum reported (docs/theory.md, "Figures behind the code")
     err = np.abs(h["lateral_stress"][1 : th.peak_index + 1] / confinement - 1)
     held = spread(err)
     if held is not None and held["p95"] > CONFINEMENT_TOLERANCE:

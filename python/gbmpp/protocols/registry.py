@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import inspect
+
 from gbmpp.protocols.biaxial import PROTOCOL as BIAXIAL
 from gbmpp.protocols.brazilian import PROTOCOL as BRAZILIAN
 from gbmpp.protocols.common import Protocol
@@ -9,6 +11,13 @@ from gbmpp.protocols.ucs import PROTOCOL as UCS
 
 PROTOCOLS: dict[str, Protocol] = {p.name: p for p in (UCS, BRAZILIAN, BIAXIAL)}
 NAMES = tuple(PROTOCOLS)  # ("ucs", "brazilian", "biaxial")
+
+
+def protocol_arguments(name: str) -> list[str]:
+    """The arguments a file may give protocol `name` (its run's keywords but the specimen, the
+    progress bar and the checkpoint control), e.g. ``strain_rate``."""
+    internal = {"spec", "progress", "control"}
+    return [p for p in inspect.signature(protocol(name).run).parameters if p not in internal]
 
 
 def protocol(name: str) -> Protocol:

@@ -24,12 +24,10 @@ from gbmpp.protocols.loading import drive
 from gbmpp.protocols.platens import Loading
 from gbmpp.protocols.state import TestState
 
-# The fastest setting within 2 % of a converged reference (ε̇ = 0.25/s) on UCS and E for the
-# LdB specimen before calibration, from bench/bench_ucs_error.py (bench/RESULTS.md): UCS +0.05 %,
-# E −0.01 %, in 33,800 steps against 79,400 at ε̇ = 1/s with PFC's safety 0.8 and damping 0.7.
-# On the calibrated presets (twice the strength) halving it moves UCS by −2.8 % (R_min 0.27 mm)
-# and −4.2 % (the second, R_min 0.191 mm; bench/bench_rate_halving.py; on it ε̇ 0.5/s moved UCS by
-# −1.9 % and −0.7 % on seeds 1 and 2, docs/validation.md).
+# The loading defaults: the fastest setting of the run-time-against-error table within its
+# tolerance of a converged reference (bench/bench_ucs_error.py; the table, and what halving the
+# rate moves on the calibrated preset, are in bench/RESULTS.md). A lower rate is closer to
+# quasi-static and slower in proportion.
 DEFAULT_STRAIN_RATE = 2.0  # 1/s
 DEFAULT_SAFETY = 0.95  # × the (conservative) stability bound
 DEFAULT_DAMPING = 0.3  # local damping while loading

@@ -30,11 +30,12 @@ from typing import Any
 import numpy as np
 
 from gbmpp import rocks
+from gbmpp.protocols.registry import protocol_arguments
 from gbmpp.rocks import Rock
 from gbmpp.rocks.heterogeneity import design_heterogeneity, grain_size_level
 from gbmpp.studies.sweep import TESTS, Task
 from gbmpp.studies.tables import group_stats
-from gbmpp.util.config import read_toml, seed_list, specimen_sizes
+from gbmpp.util.config import check_table, read_toml, seed_list, specimen_sizes
 from gbmpp.util.validate import finite
 
 # quantities summarised per case (the row columns of gbmpp.studies.sweep.result_row)
@@ -107,13 +108,7 @@ class SweepSpec:
 
 def _level(source: str, k: int, entry: Any, base: Rock) -> Case:
     where = f"{source} cases[{k}]"
-    if not isinstance(entry, Mapping):
-        raise ValueError(f"{where} must be a table ([[cases]])")
-    unknown = sorted(set(entry) - {"name", "contrast", "spread", "mean"})
-    if unknown:
-        raise ValueError(
-            f"{where}: unknown key(s) {unknown}; allowed: name, contrast, spread, mean"
-        )
+    entry = check_table(entry, ["name", "contrast", "spread", "mean"], where)
     name = entry.get("name", f"case{k}")
     if not (isinstance(name, str) and name and "/" not in name):
         raise ValueError(f"{where}: name = {name!r} is not allowed: a non-empty string without /")
@@ -143,10 +138,9 @@ def load_sweep(path: str | Path) -> SweepSpec:
 def sweep_from_dict(
     data: Mapping[str, Any], source: str = "sweep", folder: Path | None = None
 ) -> SweepSpec:
-    allowed = {"rock", "seeds", "tests", "retries", "specimen", "cases", *TESTS}
-    unknown = sorted(set(data) - allowed)
-    if unknown:
-        raise ValueError(f"{source}: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
+    data = check_table(
+        data, ["rock", "seeds", "tests", "retries", "specimen", "cases", *TESTS], source
+    )
     ref = data.get("rock", "ldb-granite")
     if not isinstance(ref, str):
         raise ValueError(f"{source}: rock = {ref!r} is not allowed: a preset name or a .toml path")
@@ -162,11 +156,8 @@ def sweep_from_dict(
         raise ValueError(f"{source}: retries = {retries!r} is not allowed: an integer in [0, 10]")
     size = specimen_sizes(source, data.get("specimen", {}))
     params = {}
-    for t in TESTS:
-        table = data.get(t, {})
-        if not isinstance(table, Mapping):
-            raise ValueError(f"{source}: [{t}] must be a table of protocol arguments")
-        params[t] = dict(table)
+    for t in TESTS:  # a protocol's keyword arguments, checked by name here, by value when it runs
+        params[t] = check_table(data.get(t, {}), protocol_arguments(t), f"{source} [{t}]")
     if "biaxial" in tests and "confinement" not in params["biaxial"]:
         raise ValueError(f"{source}: a biaxial sweep needs [biaxial] confinement = ... (Pa)")
     raw = data.get("cases", [{"name": "base"}])

@@ -13,8 +13,9 @@ from typing import Any
 
 from gbmpp import rocks
 from gbmpp.genesis import DEFAULT_DIAMETER, DEFAULT_HEIGHT, DEFAULT_WIDTH
+from gbmpp.protocols.registry import protocol_arguments
 from gbmpp.rocks import Rock
-from gbmpp.util.config import read_toml, seed_list, specimen_sizes
+from gbmpp.util.config import check_table, read_toml, seed_list, specimen_sizes
 from gbmpp.util.validate import finite, finite_positive
 
 # measured quantity -> how it is computed from the seed-mean table (SI units)
@@ -109,9 +110,7 @@ def _target(name: str, table: Any) -> Target:
         raise ValueError(
             f"{where} must be a table such as {{value = 200e6, tolerance = 22e6}} or {{min = 15}}"
         )
-    unknown = sorted(set(table) - {"value", "tolerance", "min", "max"})
-    if unknown:
-        raise ValueError(f"{where}: unknown key(s) {unknown}; allowed: value, tolerance, min, max")
+    table = check_table(table, ["value", "tolerance", "min", "max"], where)
     if "value" in table:
         if "tolerance" not in table or {"min", "max"} & set(table):
             raise ValueError(f"{where}: give value with tolerance, or min and/or max")
@@ -134,7 +133,7 @@ def load_spec(path: str | Path) -> CalibrationSpec:
 
 
 def spec_from_dict(data: Mapping[str, Any], source: str = "targets") -> CalibrationSpec:
-    allowed = {
+    allowed = [
         "rock",
         "seeds",
         "max_rounds",
@@ -146,10 +145,8 @@ def spec_from_dict(data: Mapping[str, Any], source: str = "targets") -> Calibrat
         "specimen",
         "ucs",
         "brazilian",
-    }
-    unknown = sorted(set(data) - allowed)
-    if unknown:
-        raise ValueError(f"{source}: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
+    ]
+    data = check_table(data, allowed, source)
     if "targets" not in data or not isinstance(data["targets"], Mapping) or not data["targets"]:
         raise ValueError(
             f"{source}: a [targets] table is needed, e.g. ucs = {{value = 200e6, tolerance = 22e6}}"
@@ -202,11 +199,12 @@ def spec_from_dict(data: Mapping[str, Any], source: str = "targets") -> Calibrat
     spec.ci_method = method
     for k, v in specimen_sizes(source, data.get("specimen", {})).items():
         setattr(spec, k, v)
-    for test in ("ucs", "brazilian"):
-        params = data.get(test, {})
-        if not isinstance(params, Mapping):
-            raise ValueError(f"{source}: [{test}] must be a table of protocol arguments")
-        setattr(spec, test, dict(params))
+    for test in ("ucs", "brazilian"):  # a protocol's keyword arguments, checked by name
+        setattr(
+            spec,
+            test,
+            check_table(data.get(test, {}), protocol_arguments(test), f"{source} [{test}]"),
+        )
     for name, target in targets.items():
         if name in ("ucs", "E", "nu", "bts", "ucs_bts") and target.bounds[1] <= 0:
             raise ValueError(
