@@ -10,6 +10,24 @@ from gbmpp.engine import MAX_THREADS
 from gbmpp.genesis import DEFAULT_DIAMETER, DEFAULT_HEIGHT, DEFAULT_WIDTH
 
 
+class DefaultsFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Each option's default after its help, but where the default means "not given"."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        text = action.help or ""
+        if action.default in (None, False) or "default" in text:
+            return action.help
+        return super()._get_help_string(action)
+
+
+class Parser(argparse.ArgumentParser):
+    """The gbmpp parsers: defaults shown in --help."""
+
+    def __init__(self, *args: object, **kwargs: object) -> None:
+        kwargs.setdefault("formatter_class", DefaultsFormatter)
+        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+
+
 def number(text: str) -> float:
     try:
         return float(text)
@@ -74,13 +92,15 @@ def add_specimen_args(p: argparse.ArgumentParser, shape: str, test: bool = True)
         "--rock", default="ldb-granite", help="preset name (ldb-granite) or a rock .toml file"
     )
     if shape == "rectangle":
-        p.add_argument("--width", type=positive, default=DEFAULT_WIDTH, help="m (default 0.05)")
-        p.add_argument("--height", type=positive, default=DEFAULT_HEIGHT, help="m (default 0.10)")
+        p.add_argument("--width", type=positive, default=DEFAULT_WIDTH, help="specimen width, m")
+        p.add_argument("--height", type=positive, default=DEFAULT_HEIGHT, help="specimen height, m")
     else:
         p.add_argument(
-            "--diameter", type=positive, default=DEFAULT_DIAMETER, help="m (default 0.05)"
+            "--diameter", type=positive, default=DEFAULT_DIAMETER, help="disc diameter, m"
         )
-    p.add_argument("--seed", type=whole, default=1)
+    p.add_argument(
+        "--seed", type=whole, default=1, help="genesis seed: the same seed, the same specimen"
+    )
     p.add_argument(
         "--grains",
         choices=("voids", "laguerre"),
@@ -111,5 +131,5 @@ def add_specimen_args(p: argparse.ArgumentParser, shape: str, test: bool = True)
         "--checkpoint-every",
         type=positive,
         default=600.0,
-        help="seconds between checkpoints to OUT/checkpoint.h5 (default 600)",
+        help="seconds between checkpoints to OUT/checkpoint.h5",
     )

@@ -20,10 +20,10 @@ from gbmpp.viz import plot_specimen
 
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--width", type=float, default=DEFAULT_WIDTH)
-    ap.add_argument("--height", type=float, default=DEFAULT_HEIGHT)
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--out", type=Path, default=Path("out/demo"))
+    ap.add_argument("--width", type=float, default=DEFAULT_WIDTH, help="specimen width, m")
+    ap.add_argument("--height", type=float, default=DEFAULT_HEIGHT, help="specimen height, m")
+    ap.add_argument("--seed", type=int, default=1, help="genesis seed")
+    ap.add_argument("--out", type=Path, default=Path("out/demo"), help="output directory")
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
     rock = rocks.ldb_granite()

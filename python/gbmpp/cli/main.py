@@ -19,6 +19,7 @@ from gbmpp import rocks
 from gbmpp._version import __version__
 from gbmpp.cli import demo, studies
 from gbmpp.cli.args import (
+    Parser,
     add_specimen_args,
     fraction,
     positive,
@@ -36,9 +37,9 @@ from gbmpp.viz import plot_report, plot_specimen
 
 def build_parser() -> argparse.ArgumentParser:
     """The `gbmpp` argument parser (every command, its flags and their defaults)."""
-    ap = argparse.ArgumentParser(prog="gbmpp", description="grain-based model of brittle rock")
+    ap = Parser(prog="gbmpp", description="grain-based model of brittle rock")
     ap.add_argument("--version", action="version", version=f"gbmpp {__version__}")
-    sub = ap.add_subparsers(dest="command", required=True)
+    sub = ap.add_subparsers(dest="command", required=True, parser_class=Parser)
     p = sub.add_parser("ucs", help="uniaxial compression test of a rectangular specimen")
     add_specimen_args(p, "rectangle")
     p.add_argument(
@@ -68,31 +69,48 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p = sub.add_parser("brazilian", help="Brazilian test of a disc specimen")
     add_specimen_args(p, "disc")
-    p.add_argument("--strain-rate", type=positive, default=0.5, help="1/s (default 0.5)")
-    p.add_argument("--stop", type=fraction, default=0.8)
+    p.add_argument("--strain-rate", type=positive, default=0.5, help="axial strain rate, 1/s")
+    p.add_argument(
+        "--stop",
+        type=fraction,
+        default=0.8,
+        help="stop when the stress falls below this fraction of the peak, after it",
+    )
     p = sub.add_parser("biaxial", help="biaxial test with servo-controlled sides")
     add_specimen_args(p, "rectangle")
     p.add_argument(
         "--confinement", type=positive, required=True, help="σ3 in Pa (e.g. 10e6 for 10 MPa)"
     )
-    p.add_argument("--strain-rate", type=positive, default=1.0, help="1/s (default 1)")
-    p.add_argument("--stop", type=fraction, default=0.8)
+    p.add_argument("--strain-rate", type=positive, default=1.0, help="axial strain rate, 1/s")
+    p.add_argument(
+        "--stop",
+        type=fraction,
+        default=0.8,
+        help="stop when the stress falls below this fraction of the peak, after it",
+    )
     p = sub.add_parser(
         "specimen",
         help="build a specimen; write specimen.h5 (for --specimen), its picture and summary",
     )
     add_specimen_args(p, "rectangle", test=False)
-    p.add_argument("--shape", choices=("rectangle", "disc"), default="rectangle")
     p.add_argument(
-        "--diameter", type=positive, default=DEFAULT_DIAMETER, help="m, disc shape (0.05)"
+        "--shape", choices=("rectangle", "disc"), default="rectangle", help="specimen outline"
+    )
+    p.add_argument(
+        "--diameter",
+        type=positive,
+        default=DEFAULT_DIAMETER,
+        help="disc diameter, m (disc shape)",
     )
     p = sub.add_parser("resume", help="continue an interrupted test from OUT/checkpoint.h5")
     p.add_argument("dir", type=Path, help="the test's output directory")
     p.add_argument("--threads", type=thread_count, default=None, help="OpenMP threads")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
-    p.add_argument("--checkpoint-every", type=positive, default=600.0)
+    p.add_argument(
+        "--checkpoint-every", type=positive, default=600.0, help="seconds between checkpoints"
+    )
     p = sub.add_parser("report", help="re-draw report.png from a test's output directory")
-    p.add_argument("dir", type=Path)
+    p.add_argument("dir", type=Path, help="the test's output directory")
     sub.add_parser("demo", help="the LdB granite UCS test (make demo)")
     studies.add_parsers(sub, thread_count)
     return ap

@@ -54,13 +54,13 @@ def add_parsers(sub: Any, threads: Any) -> None:
         help="run a sweep file (e.g. the heterogeneity study): one task per specimen, one table",
     )
     p.add_argument("file", type=Path, help="the sweep TOML (see gbmpp.studies.study)")
-    p.add_argument("--out", type=Path, default=Path("sweep-out"))
+    p.add_argument("--out", type=Path, default=Path("sweep-out"), help="output directory")
     _cluster_args(p, threads)
     p = sub.add_parser("calibrate", help="fit the micro-parameters to lab targets")
     p.add_argument(
         "--targets", type=Path, required=True, help="the targets TOML (see gbmpp.studies.targets)"
     )
-    p.add_argument("--out", type=Path, default=Path("calibration-out"))
+    p.add_argument("--out", type=Path, default=Path("calibration-out"), help="output directory")
     p.add_argument(
         "--continue-from",
         type=Path,
