@@ -1,6 +1,8 @@
 // One crack event from a failed link: what the crack log records of it.
 #pragma once
 
+#include <vector>
+
 #include "gbm/core/cracks.hpp"
 #include "gbm/core/state.hpp"
 #include "gbm/engine_state.hpp"
@@ -37,6 +39,17 @@ inline CrackEvent crack_event(const ParticleState& p, const Clock& clock, Index 
   ev.mineral_b = p.mineral[j];
   ev.energy = energy;
   return ev;
+}
+
+/// Log the crack of every link of `table` that failed in the last pass (its `fresh` flag, which
+/// is cleared), in table order: `event(k)` makes link k's CrackEvent.
+template <class Table, class MakeEvent>
+void log_fresh_links(Table& table, std::vector<CrackEvent>& log, MakeEvent event) {
+  for (Index k = 0; k < table.size(); ++k) {
+    if (!table.fresh[k]) continue;
+    table.fresh[k] = 0;
+    log.push_back(event(k));
+  }
 }
 
 }  // namespace gbm

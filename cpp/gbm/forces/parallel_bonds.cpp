@@ -69,18 +69,16 @@ FamilyTotals parallel_bond_forces(const Model& model, State& state, Workspace& w
 void log_bond_cracks(State& state) {
   BondTable& B = state.bonds;
   const ParticleState& P = state.particles;
-  for (Index b = 0; b < B.size(); ++b) {
-    if (!B.fresh[b]) continue;
-    B.fresh[b] = 0;
+  log_fresh_links(B, state.cracks, [&](Index b) {
     const Index i = B.i[b], j = B.j[b];
     const CentreLine c = centre_line(P, i, j);
     const Real ai = P.radius[i] + 0.5 * (c.len - P.radius[i] - P.radius[j]);
     const CrackMode mode = B.state[b] == kBrokeTension ? kTension : kShear;
     // the crack runs across the bond
-    state.cracks.push_back(crack_event(P, state.clock, i, j, B.tag_a[b], B.tag_b[b], kParallelBond,
-                                       mode, P.pos(i, 0) + ai * c.n.x(), P.pos(i, 1) + ai * c.n.y(),
-                                       crack_angle(c.n.x(), c.n.y()), B.released[b]));
-  }
+    return crack_event(P, state.clock, i, j, B.tag_a[b], B.tag_b[b], kParallelBond, mode,
+                       P.pos(i, 0) + ai * c.n.x(), P.pos(i, 1) + ai * c.n.y(),
+                       crack_angle(c.n.x(), c.n.y()), B.released[b]);
+  });
 }
 
 }  // namespace gbm

@@ -94,17 +94,15 @@ FamilyTotals smooth_joint_forces(const Model& model, State& state, Workspace& wo
 void log_joint_cracks(State& state) {
   JointTable& J = state.joints;
   const ParticleState& P = state.particles;
-  for (Index q = 0; q < J.size(); ++q) {
-    if (!J.fresh[q]) continue;
-    J.fresh[q] = 0;
+  log_fresh_links(J, state.cracks, [&](Index q) {
     const Index i = J.i[q], j = J.j[q];
     const JointGeometry g = joint_geometry(P.pos.data(), P.radius.data(), i, j);
     const CrackMode mode = J.vars[q].state == kJointBrokeTension ? kTension : kShear;
     // the crack runs along the joint plane
-    state.cracks.push_back(crack_event(P, state.clock, i, j, J.tag_a[q], J.tag_b[q], kSmoothJoint,
-                                       mode, P.pos(i, 0) + g.rix, P.pos(i, 1) + g.riy,
-                                       crack_angle(J.nx[q], J.ny[q]), J.released[q]));
-  }
+    return crack_event(P, state.clock, i, j, J.tag_a[q], J.tag_b[q], kSmoothJoint, mode,
+                       P.pos(i, 0) + g.rix, P.pos(i, 1) + g.riy, crack_angle(J.nx[q], J.ny[q]),
+                       J.released[q]);
+  });
 }
 
 }  // namespace gbm

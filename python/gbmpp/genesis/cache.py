@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from gbmpp.genesis.packing import Packing, pack_box
+from gbmpp.rocks import Rock
 
 # bump when pack_box changes what it computes: old files are then never read
 PACKING_VERSION = 1
@@ -34,15 +35,7 @@ def packing_key(radii: np.ndarray, **inputs: Any) -> str:
 
 def _write(path: Path, p: Packing) -> None:
     tmp = path.with_name(f"{path.stem}.{os.getpid()}.tmp.npz")
-    meta = {
-        "width": p.width,
-        "height": p.height,
-        "stress": list(p.stress),
-        "n_floaters": p.n_floaters,
-        "mean_contacts": p.mean_contacts,
-        "steps": p.steps,
-        "stage_steps": p.stage_steps,
-    }
+    meta = p.meta()
     np.savez(tmp, positions=p.positions, radii=p.radii, meta=np.array(json.dumps(meta)))
     os.replace(tmp, path)  # atomic: two workers packing the same key leave one whole file
 
@@ -51,19 +44,22 @@ def _read(path: Path) -> Packing | None:
     try:
         with np.load(path, allow_pickle=False) as f:
             meta = json.loads(str(f["meta"]))
-            return Packing(
-                positions=f["positions"],
-                radii=f["radii"],
-                width=meta["width"],
-                height=meta["height"],
-                stress=tuple(meta["stress"]),
-                n_floaters=meta["n_floaters"],
-                mean_contacts=meta["mean_contacts"],
-                steps=meta["steps"],
-                stage_steps=meta["stage_steps"],
-            )
-    except (OSError, ValueError, KeyError, json.JSONDecodeError):
+            return Packing.from_meta(f["positions"], f["radii"], meta)
+    except (OSError, ValueError, KeyError, TypeError, IndexError, json.JSONDecodeError):
         return None  # damaged or foreign: computed again and overwritten
+
+
+def rock_packing_inputs(rock: Rock, rng: np.random.Generator) -> dict[str, Any]:
+    """pack_box's inputs for a packing of `rock`: a seed drawn from `rng` (one draw), the rock's
+    contact stiffness and genesis stress, one density for every disc (the packing's geometry
+    does not depend on it)."""
+    return {
+        "seed": int(rng.integers(2**31)),
+        "emod": rock.contact.emod,
+        "kratio": rock.contact.kratio,
+        "density": 2650.0,
+        "isotropic_stress": rock.isotropic_stress,
+    }
 
 
 def cached_pack_box(

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import ConvexHull
 
-from gbmpp.genesis.cache import cached_pack_box
+from gbmpp.genesis.cache import cached_pack_box, rock_packing_inputs
 from gbmpp.genesis.geometry import Outline, clip_convex, polygon_area
 from gbmpp.rocks import Rock
 
@@ -212,14 +212,8 @@ def build_grains(
     width, height = outline.width + 2 * pad, outline.height + 2 * pad
     rng = np.random.default_rng(seed)
     radii, minerals = grain_disc_radii(rock, width * height, rng)
-    inputs = {
-        "seed": int(rng.integers(2**31)),
-        "emod": rock.contact.emod,
-        "kratio": rock.contact.kratio,
-        "density": 2650.0,
-        "isotropic_stress": rock.isotropic_stress,
-        "stress_tolerance": 0.3,
-    }
+    # only the grain packing's geometry is used: a loose stress band is enough
+    inputs = rock_packing_inputs(rock, rng) | {"stress_tolerance": 0.3}
     packing = cached_pack_box(
         packing_cache,
         width,

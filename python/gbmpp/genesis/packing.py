@@ -11,6 +11,7 @@ from __future__ import annotations
 import itertools
 import os
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -42,6 +43,33 @@ class Packing:
     mean_contacts: float  # contacts per disc (disc–disc counted for both, disc–wall once)
     steps: int
     stage_steps: dict[str, int]  # steps spent in each stage of the procedure
+
+    def meta(self) -> dict[str, Any]:
+        """Everything but the arrays, as JSON values (the cache's and a specimen file's record)."""
+        return {
+            "width": self.width,
+            "height": self.height,
+            "stress": list(self.stress),
+            "n_floaters": self.n_floaters,
+            "mean_contacts": self.mean_contacts,
+            "steps": self.steps,
+            "stage_steps": self.stage_steps,
+        }
+
+    @classmethod
+    def from_meta(cls, positions: np.ndarray, radii: np.ndarray, meta: dict[str, Any]) -> Packing:
+        """The packing of meta() and its arrays."""
+        return cls(
+            positions,
+            radii,
+            float(meta["width"]),
+            float(meta["height"]),
+            (float(meta["stress"][0]), float(meta["stress"][1])),
+            int(meta["n_floaters"]),
+            float(meta["mean_contacts"]),
+            int(meta["steps"]),
+            {k: int(v) for k, v in meta["stage_steps"].items()},
+        )
 
     @property
     def porosity(self) -> float:

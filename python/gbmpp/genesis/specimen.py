@@ -15,7 +15,7 @@ import numpy as np
 
 from gbmpp.engine import Simulation
 from gbmpp.genesis.boundaries import joint_normals, microcracked
-from gbmpp.genesis.cache import cached_pack_box
+from gbmpp.genesis.cache import cached_pack_box, rock_packing_inputs
 from gbmpp.genesis.geometry import Outline, containing_polygon
 from gbmpp.genesis.grains import METHODS, GrainStructure, build_grains
 from gbmpp.genesis.packing import Packing, check_threads, uniform_radii
@@ -166,13 +166,7 @@ def make_specimen(
 
     # fine packing (the specimen's discs), then the disc cut for a Brazilian specimen
     radii = uniform_radii(box_w * box_h, rock.porosity, rock.radius_min, rock.radius_max, rng)
-    inputs = {
-        "seed": int(rng.integers(2**31)),
-        "emod": rock.contact.emod,
-        "kratio": rock.contact.kratio,
-        "density": 2650.0,
-        "isotropic_stress": rock.isotropic_stress,
-    }
+    inputs = rock_packing_inputs(rock, rng)
     packing = cached_pack_box(
         packing_cache,
         box_w,

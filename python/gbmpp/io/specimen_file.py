@@ -87,15 +87,7 @@ def _specimen_data(spec: Specimen) -> tuple[Datasets, dict[str, Any]]:
             "method": g.method,
             "stats": g.stats,
         },
-        "packing": {
-            "width": p.width,
-            "height": p.height,
-            "stress": list(p.stress),
-            "n_floaters": p.n_floaters,
-            "mean_contacts": p.mean_contacts,
-            "steps": p.steps,
-            "stage_steps": p.stage_steps,
-        },
+        "packing": p.meta(),
         "n_bonds": spec.n_bonds,
         "n_joints": spec.n_joints,
         "n_centre_line_normals": spec.n_centre_line_normals,
@@ -140,18 +132,7 @@ def _specimen_from(data: Datasets, meta: dict[str, Any], sim: Simulation) -> Spe
         gm["method"],
         dict(gm["stats"]),
     )
-    pm = meta["packing"]
-    packing = Packing(
-        d("packing/positions"),
-        d("packing/radii"),
-        float(pm["width"]),
-        float(pm["height"]),
-        tuple(pm["stress"]),
-        int(pm["n_floaters"]),
-        float(pm["mean_contacts"]),
-        int(pm["steps"]),
-        dict(pm["stage_steps"]),
-    )
+    packing = Packing.from_meta(d("packing/positions"), d("packing/radii"), meta["packing"])
     return Specimen(
         Rock.from_dict(meta["rock"], "checkpoint"),
         _outline(meta["outline"], d("outline_vertices")),
