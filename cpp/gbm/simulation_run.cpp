@@ -63,14 +63,13 @@ void Simulation::compute_forces(Real dt) {
   const ContactTable& C = state.contacts;
   const BondTable& B = state.bonds;
   const JointTable& J = state.joints;
-  const std::array<GatherSource, 3> sources = {
-      GatherSource{C.adj_start.data(), C.adj.data(), C.fx.data(), C.fy.data(), C.mi.data(),
-                   C.mj.data()},
-      GatherSource{B.adj_start.data(), B.adj.data(), B.fx.data(), B.fy.data(), B.mi.data(),
-                   B.mj.data()},
-      GatherSource{J.adj_start.data(), J.adj.data(), J.fx.data(), J.fy.data(), J.mi.data(),
-                   J.mj.data()}};
-  Index bad = gather_forces(model, state.particles, sources.data(), 3, threads_);
+  const GatherSources sources = {GatherSource{C.adj_start.data(), C.adj.data(), C.fx.data(),
+                                              C.fy.data(), C.mi.data(), C.mj.data()},
+                                 GatherSource{B.adj_start.data(), B.adj.data(), B.fx.data(),
+                                              B.fy.data(), B.mi.data(), B.mj.data()},
+                                 GatherSource{J.adj_start.data(), J.adj.data(), J.fx.data(),
+                                              J.fy.data(), J.mi.data(), J.mj.data()}};
+  Index bad = gather_forces(model, state.particles, sources, threads_);
   const FamilyTotals walls = wall_forces(model, state, dt);
 
   Clock& clock = state.clock;

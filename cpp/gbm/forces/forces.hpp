@@ -4,6 +4,8 @@
 // gather sums them per particle in a fixed order.
 #pragma once
 
+#include <array>
+
 #include "gbm/core/model.hpp"
 #include "gbm/engine_state.hpp"
 
@@ -43,10 +45,15 @@ struct GatherSource {
   const Real *fx, *fy, *mi, *mj;
 };
 
+/// The families the gather sums, in this order: linear contacts, parallel bonds, smooth joints
+/// (a new family adds its source here and in Simulation::compute_forces).
+constexpr int kGatherSources = 3;
+using GatherSources = std::array<GatherSource, kGatherSources>;
+
 /// Every particle's resultant force and moment (gravity, then each source in order, links in
 /// ascending order); returns the largest row with a non-finite resultant, −1 for none.
-Index gather_forces(const Model& model, ParticleState& particles, const GatherSource* sources,
-                    int n_sources, int threads);
+Index gather_forces(const Model& model, ParticleState& particles, const GatherSources& sources,
+                    int threads);
 
 /// Disc–wall contacts (forces/walls.cpp), serial and in table order; adds to the resultants
 /// after the gather, and sums each wall's force, stiffness and contact count.

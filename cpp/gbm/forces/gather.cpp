@@ -6,22 +6,27 @@
 
 namespace gbm {
 
-Index gather_forces(const Model& model, ParticleState& P, const GatherSource* sources,
-                    int n_sources, int threads) {
+Index gather_forces(const Model& model, ParticleState& P, const GatherSources& sources,
+                    int threads) {
   const Index n = P.size();
   const Real gx = model.gravity.x(), gy = model.gravity.y();
   Real* pf = P.force.data();
   Real* pm = P.moment.data();
   const Real* mass = P.mass.data();
+  // one explicit call per source, each on a copy: a loop over the sources, reading their fields
+  // through the array, made the bonded step measurably slower (bench/RESULTS.md, "The step as
+  // phases")
+  static_assert(kGatherSources == 3, "a new family adds its add() call below");
+  const GatherSource s0 = sources[0], s1 = sources[1], s2 = sources[2];
   Index bad = -1;  // a particle with a non-finite resultant (the largest row, any will do)
 #pragma omp parallel for schedule(static) num_threads(threads) if (n > 4096) reduction(max : bad)
   for (Index k = 0; k < n; ++k) {
     Real sx = mass[k] * gx, sy = mass[k] * gy, sm = 0.0;
-    for (int s = 0; s < n_sources; ++s) {
-      const GatherSource& src = sources[s];
-      // branch-free: the side bit picks the sign of the force and which moment applies (a
-      // data-dependent branch here mispredicts about every other entry)
-      for (Index e = src.start[k]; e < src.start[k + 1]; ++e) {
+    // branch-free: the side bit picks the sign of the force and which moment applies (a
+    // data-dependent branch here mispredicts about every other entry)
+    const auto add = [&sx, &sy, &sm, k](const GatherSource src) {
+      const Index e1 = src.start[k + 1];
+      for (Index e = src.start[k]; e < e1; ++e) {
         const Index v = src.adj[e];
         const Index c = v >> 1;
         const Real sign = static_cast<Real>(2 * (v & 1) - 1);  // +1 on j, −1 on i (exact)
@@ -30,7 +35,10 @@ Index gather_forces(const Model& model, ParticleState& P, const GatherSource* so
         sy += sign * src.fy[c];
         sm += m[c];
       }
-    }
+    };
+    add(s0);  // linear contacts
+    add(s1);  // parallel bonds
+    add(s2);  // smooth joints
     pf[2 * k] = sx;
     pf[2 * k + 1] = sy;
     pm[k] = sm;
