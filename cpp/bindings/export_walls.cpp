@@ -17,7 +17,7 @@ py::dict wall_state(const Simulation& s, int index) {
   d["force"] = py::make_tuple(w.force.x(), w.force.y());
   d["fric"] = w.fric;
   d["contact_stiffness"] = w.contact_stiffness;
-  d["n_contacts"] = w.n_active;
+  d["n_active"] = w.n_active;
   d["servo"] = w.servo;
   return d;
 }

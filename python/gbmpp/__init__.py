@@ -8,7 +8,7 @@ import-linter contract): ``util`` → ``engine`` (the C++ core's only user) → 
 ``genesis`` → ``analysis`` → ``viz`` → ``io`` → ``protocols`` → ``studies`` → ``cli``.
 """
 
-from gbmpp import rocks
+from gbmpp import rocks, viz
 from gbmpp._version import __version__
 from gbmpp.engine import (
     BondState,
@@ -52,4 +52,5 @@ __all__ = [
     "rocks",
     "save_specimen",
     "ucs",
+    "viz",
 ]

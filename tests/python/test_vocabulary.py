@@ -62,4 +62,4 @@ def test_every_particle_array_is_documented():
     sim = gbmpp.Simulation()
     views = [n for n in dir(type(sim)) if isinstance(getattr(type(sim), n), property)]
     arrays = [n for n in views if isinstance(getattr(sim, n), np.ndarray)]
-    assert len(arrays) == 13 and set(arrays) <= DOCUMENTED  # fixity is a core view only
+    assert len(arrays) == 14 and set(arrays) <= DOCUMENTED

@@ -46,7 +46,7 @@ struct GatherSource {
 };
 
 /// The families the gather sums, in this order: linear contacts, parallel bonds, smooth joints
-/// (a new family adds its source here and in Simulation::compute_forces).
+/// (a new family adds its source here, in Simulation::compute_forces and in gather.cpp).
 constexpr int kGatherSources = 3;
 using GatherSources = std::array<GatherSource, kGatherSources>;
 

@@ -146,11 +146,11 @@ void translate_cracks_and_clock(Split& s) {
                         "grain_a", "grain_b", "mineral_a", "mineral_b"};
   for (std::size_t k = 0; k < 9; ++k) s.column(ci, 9, k, std::string("cracks/") + ints[k]);
   const Dataset& e = s.record("energy", 9, false);
-  std::size_t k = 0;
-  const Energy order{};  // the format-1 record holds the energies in this order
-  visit_energy(
-      [&](const char* name, const Real&) { s.column(e, 9, k++, std::string("energy/") + name); },
-      order);
+  const char* energy[] = {
+      "kinetic",        "strain",    "strain_bond",        "strain_joint",
+      "work_boundary",  "work_body", "dissipated_damping", "dissipated_friction",
+      "dissipated_bond"};
+  for (std::size_t k = 0; k < 9; ++k) s.column(e, 9, k, std::string("energy/") + energy[k]);
   const Dataset& sr = s.record("scalars/real", 9, false);
   const char* clock_real[] = {"strain_pending",
                               "strain_bond_pending",

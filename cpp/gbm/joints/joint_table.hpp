@@ -12,8 +12,8 @@ namespace gbm {
 
 struct JointTable {
   std::vector<Tag> tag_a, tag_b;    ///< (J) particle tags; tag_a on surface 1, tag_b on surface 2
-  std::vector<Index> i, j;          ///< (J) current rows of ta and tb (refreshed at rebuild)
-  std::vector<std::uint64_t> key;   ///< (J) pair_key(ta, tb), sorted copy in `sorted_keys`
+  std::vector<Index> i, j;          ///< (J) current rows of tag_a and tag_b (refreshed at rebuild)
+  std::vector<std::uint64_t> key;   ///< (J) pair_key(tag_a, tag_b), sorted copy in `sorted_keys`
   std::vector<JointParams> params;  ///< (J) per-joint parameters
   std::vector<Real> area;           ///< (J) m², A = 2λ min(R1, R2) t
   std::vector<Real> nx, ny;  ///< (J) unit joint normal n̂_j, fixed, n̂_j·(x_tb − x_ta) ≥ 0

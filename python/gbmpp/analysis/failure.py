@@ -10,9 +10,9 @@ failure).
 at least ``drop`` (a fraction of that maximum) before rising above it again, counting only
 maxima reached once the specimen has cracked: an uncracked, elastic specimen cannot fail, so a
 dip before the first crack is the loading's dynamic noise. Without such a drop it is the overall
-maximum. The default drop, 5 %, is 2.8 times the largest dip of the loading branch before
-failure on the calibrated LdB disc (1.8 %, seed 1, from its first cracks' bursts) and a quarter
-of the drop that ends the test (``stop_fraction`` 0.8)."""
+maximum. The default drop, 5 %, lies well above the dips the first cracks' bursts make in the
+loading branch of the calibrated LdB disc (docs/theory.md gives them) and at a quarter of the
+drop that ends the test (``stop_fraction`` 0.8)."""
 
 from __future__ import annotations
 

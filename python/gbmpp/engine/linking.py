@@ -91,8 +91,8 @@ class LinkTables:
 
     def joints(self) -> dict[str, np.ndarray]:
         """Copy of the joint table: tags, joint normal (nx, ny), area, closure un and dilation [m],
-        forces fn (compression +) and fs along ẑ × n̂ [N], sj_state (3 bonded, 0 unbonded, 1 or 2
-        broke in tension or shear), slip flag."""
+        forces fn (compression +) and fs along ẑ × n̂ [N], state (JointState: PFC's sj_state),
+        slip flag."""
         return dict(self._core.joints())
 
     def bond_contacts(self, bond: ParallelBond, gap: float = 0.0) -> int:
@@ -115,8 +115,8 @@ class LinkTables:
         return int(self._core.index_of(int(tag_array("tag", tag)[0])))
 
     def bonds(self) -> dict[str, np.ndarray]:
-        """Copy of the bond table: tags, forces (F̄n compression-positive), moment, pb_state
-        (3 bonded, 1 broke in tension, 2 in shear; failed bonds leave at the next rebuild)."""
+        """Copy of the bond table: tags, forces (F̄n compression-positive), moment, state
+        (BondState: PFC's pb_state; failed bonds leave at the next rebuild)."""
         return dict(self._core.bonds())
 
     def cracks(self) -> dict[str, np.ndarray]:

@@ -242,8 +242,8 @@ class Simulation(LinkTables):
         """(list rebuilds at which a fixed timestep was above the new stability limit, the
         largest timestep/limit ratio seen). Each stops the run with a SimulationError (the state
         of the last good step is kept) and restores the automatic timestep: how far below the
-        true critical timestep the bound is depends on the contacts (1.41 × was unstable in
-        one deep-overlap case)."""
+        true critical timestep the bound is depends on the contacts, so no excess is trusted
+        (docs/theory.md, "Stability limit and timestep")."""
         return int(self._core.timestep_exceedances), float(self._core.max_timestep_ratio)
 
     @property
@@ -292,6 +292,7 @@ class Simulation(LinkTables):
     grains = _view("grains", "(N,) int32 grain id per disc, −1 for none, writeable view.")
     minerals = _view("minerals", "(N,) int32 mineral id per disc, −1 for none, writeable view.")
     tags = _view("tags", "(N,) int64 stable particle tags, read-only view.")
+    fixity = _view("fixity", "(N,) uint8 fixity bits (1 vx, 2 vy, 4 spin), read-only (use fix).")
 
     # ------------------------------------------------------------------ outputs
     def energy(self) -> dict[str, float]:
@@ -304,7 +305,8 @@ class Simulation(LinkTables):
         return self._core.wall_forces()
 
     def wall(self, index: int) -> dict:
-        """State of one wall: point, normal, velocity, force, contact count and stiffness."""
+        """State of one wall: point, normal, velocity, force [N], fric, contact_stiffness [N/m],
+        n_active (its disc contacts), servo (on or off)."""
         return dict(self._core.wall_state(int(index)))
 
     def contacts(self) -> dict[str, np.ndarray]:

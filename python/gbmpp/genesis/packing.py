@@ -294,7 +294,7 @@ def pack_box(
     sim.sort_spatially()
     r = np.array(sim.radii) / start  # in the new row order (exact: start is a power of 2)
     sim.set_linear(emod=emod, kratio=kratio, fric=0.0)
-    sim.track_energy = False  # not needed here: 10–25 % of the step
+    sim.track_energy = False  # not needed here, and it costs time every step
     sim.add_wall((0.0, 0.0), (1.0, 0.0))
     sim.add_wall((width, 0.0), (-1.0, 0.0))
     sim.add_wall((0.0, 0.0), (0.0, 1.0))

@@ -32,6 +32,10 @@ CRACK_COUNTS_0_1 = {
 }
 
 
+# the arrays of a VTK snapshot (test checkpoints)
+SNAPSHOT_0_1 = {"grain": "grains", "mineral": "minerals"}
+
+
 def renamed(table: dict[str, Any], names: dict[str, str]) -> dict[str, Any]:
     """`table` with every old key of `names` under its new name (other keys unchanged)."""
     return {names.get(k, k): v for k, v in table.items()}

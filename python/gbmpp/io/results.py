@@ -80,8 +80,8 @@ class TestResult:
                     "specimen/positions": np.array(sim.positions),
                     "specimen/radii": np.array(sim.radii),
                     "specimen/tags": np.array(sim.tags),
-                    "specimen/grain": np.array(sim.grains),
-                    "specimen/mineral": np.array(sim.minerals),
+                    "specimen/grains": np.array(sim.grains),
+                    "specimen/minerals": np.array(sim.minerals),
                 }
             )
         attrs = {"summary": json.dumps(_jsonable(self.summary)), "format": "gbmpp results 1"}

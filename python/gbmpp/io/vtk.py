@@ -8,6 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
+from gbmpp.engine import Simulation
+
 
 def _header(title: str) -> list[str]:
     return ["# vtk DataFile Version 3.0", title[:255], "ASCII", "DATASET POLYDATA"]
@@ -36,8 +38,8 @@ def write_particles(path: str | Path, snap: dict[str, np.ndarray]) -> Path:
     lines += [f"VERTICES {n} {2 * n}", *(f"1 {k}" for k in range(n))]
     lines += [f"POINT_DATA {n}"]
     lines += _scalars("radius", snap["radii"])
-    lines += _scalars("grain", snap["grain"], "int")
-    lines += _scalars("mineral", snap["mineral"], "int")
+    lines += _scalars("grains", snap["grains"], "int")
+    lines += _scalars("minerals", snap["minerals"], "int")
     v = snap["velocities"]
     lines += ["VECTORS velocity double", *(f"{a:.10g} {b:.10g} 0" for a, b in v)]
     Path(path).write_text("\n".join(lines) + "\n")
@@ -74,7 +76,7 @@ def write_cracks(path: str | Path, cracks: dict[str, np.ndarray]) -> Path:
     return Path(path)
 
 
-def snapshot(sim) -> dict[str, np.ndarray]:
+def snapshot(sim: Simulation) -> dict[str, np.ndarray]:
     """Copies of what the VTK files show, taken now. Tags are mapped to current rows."""
     tags = np.array(sim.tags)
     row = np.full(int(tags.max()) + 1 if len(tags) else 0, -1, dtype=np.int64)
@@ -84,8 +86,8 @@ def snapshot(sim) -> dict[str, np.ndarray]:
         "positions": np.array(sim.positions),
         "radii": np.array(sim.radii),
         "velocities": np.array(sim.velocities),
-        "grain": np.array(sim.grains),
-        "mineral": np.array(sim.minerals),
+        "grains": np.array(sim.grains),
+        "minerals": np.array(sim.minerals),
         "bond_a": row[b["tag_a"]],
         "bond_b": row[b["tag_b"]],
         "bond_state": np.array(b["state"]),

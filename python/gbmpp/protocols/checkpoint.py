@@ -11,7 +11,7 @@ import numpy as np
 
 from gbmpp.engine import Simulation
 from gbmpp.genesis import Specimen
-from gbmpp.io.legacy import CRACK_COUNTS_0_1, HISTORY_0_1, renamed
+from gbmpp.io.legacy import CRACK_COUNTS_0_1, HISTORY_0_1, SNAPSHOT_0_1, renamed
 from gbmpp.io.specimen_file import read_test_file, write_test_file
 from gbmpp.protocols.platens import HISTORY_KEYS, Loading
 from gbmpp.protocols.state import TestState
@@ -90,12 +90,8 @@ def _state(
     load.history = {k: stored[k].tolist() for k in HISTORY_KEYS}
     for k, strain in enumerate(lm["snapshot_strains"]):
         prefix = f"protocol/snapshots/{k:04d}/"
-        load.snapshots.append(
-            (
-                float(strain),
-                {name[len(prefix) :]: v for name, v in data.items() if name.startswith(prefix)},
-            )
-        )
+        snap = {name[len(prefix) :]: v for name, v in data.items() if name.startswith(prefix)}
+        load.snapshots.append((float(strain), renamed(snap, SNAPSHOT_0_1)))
     n, n_walls = sim.n_particles, len(sim.wall_forces())
     rows = np.concatenate([load.gauge_left, load.gauge_right])
     walls = [load.bottom, load.top, *(side or ())]
