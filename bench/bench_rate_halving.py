@@ -42,12 +42,12 @@ def main() -> None:
                 th["peak_stress"],
                 th["E"],
                 th["nu"],
-                th["ci_lsr"],
+                s["crack_initiation_pa"],
                 th["ci_crack_fraction"],
-                th["cd_volumetric"],
+                s["crack_damage_pa"],
             )
         )
-    print("| ε̇, 1/s | steps | wall s | UCS MPa | E GPa | ν | σci LSR MPa | σci 1 % MPa | σcd MPa |")
+    print("| ε̇, 1/s | steps | wall s | UCS MPa | E GPa | ν | σci MPa | onset (1 %) MPa | σcd MPa |")
     print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(
@@ -55,7 +55,7 @@ def main() -> None:
             f"{r[5]:.3f} | {r[6] / 1e6:.1f} | {r[7] / 1e6:.1f} | {r[8] / 1e6:.1f} |"
         )
     a, b = rows
-    for name, k in (("UCS", 3), ("E", 4), ("nu", 5), ("ci_lsr", 6), ("ci_1%", 7), ("cd", 8)):
+    for name, k in (("UCS", 3), ("E", 4), ("nu", 5), ("σci", 6), ("onset 1 %", 7), ("σcd", 8)):
         print(f"halving the rate changes {name} by {100 * (b[k] / a[k] - 1):+.2f} %")
 
 

@@ -92,11 +92,10 @@ def power_law_model(task: Task, cache: str | None, threads: int) -> dict:
             "peak_stress_pa": ucs,
             "youngs_modulus_pa": 54e9 * f["stiffness"] ** 0.9 * noise,
             "poisson_ratio": 0.2 * f["kratio"] ** 0.5 / f["stiffness"] ** 0.05,
-            "ci_lsr_pa": 0.30 * ucs * f["boundary"] ** 0.3 / f["grain"] ** 0.1,
-            "ci_cvs_pa": math.nan,
+            "crack_initiation_pa": 0.30 * ucs * f["boundary"] ** 0.3 / f["grain"] ** 0.1,
+            "crack_damage_pa": ucs,
+            "ci_lsr_axisymmetric_pa": math.nan,
             "ci_crack_fraction_pa": math.nan,
-            "cd_volumetric_pa": ucs,
-            "cd_axisymmetric_pa": ucs,
         }
     return row | {"tensile_strength_pa": 16e6 * f["tension"] ** 0.9 * f["boundary"] ** 0.3 * noise}
 
@@ -107,7 +106,6 @@ def test_newton_rounds_meet_coupled_targets(tmp_path):
             "rock": "ldb-granite",
             "seeds": [1, 2, 3],
             "max_rounds": 12,
-            "ci_method": "ci_lsr",
             "targets": LDB,
             "report": {"cd_ratio": {"min": 0.7, "max": 0.8}},
         },
@@ -140,9 +138,10 @@ def test_measure_names_failed_tasks_and_averages_the_rest():
             "peak_stress_pa": 100e6,
             "youngs_modulus_pa": 50e9,
             "poisson_ratio": 0.2,
-            "ci_lsr_pa": 40e6,
-            "cd_volumetric_pa": 95e6,
-            "cd_axisymmetric_pa": 80e6,
+            "crack_initiation_pa": 40e6,
+            "ci_lsr_axisymmetric_pa": 30e6,
+            "crack_damage_pa": 80e6,
+            "cd_axisymmetric_pa": 95e6,
         },
         {
             "name": "u2",
@@ -151,14 +150,15 @@ def test_measure_names_failed_tasks_and_averages_the_rest():
             "peak_stress_pa": 120e6,
             "youngs_modulus_pa": 60e9,
             "poisson_ratio": 0.3,
-            "ci_lsr_pa": 60e6,
-            "cd_volumetric_pa": 118e6,
-            "cd_axisymmetric_pa": 120e6,
+            "crack_initiation_pa": 60e6,
+            "ci_lsr_axisymmetric_pa": 30e6,
+            "crack_damage_pa": 120e6,
+            "cd_axisymmetric_pa": 118e6,
         },
         {"name": "u3", "test": "ucs", "status": "failed", "error": "boom"},
         {"name": "b1", "test": "brazilian", "status": "ok", "tensile_strength_pa": 10e6},
     ]
-    m = measure(rows, "ci_lsr")
+    m = measure(rows)  # the ratios use the primary definitions, not the alternates beside them
     assert m["failed"] == ["u3"]
     assert m["ucs"] == pytest.approx(110e6) and m["ucs_sd"] == pytest.approx(math.sqrt(200e12))
     assert m["ci_ratio"] == pytest.approx(0.45) and m["cd_ratio"] == pytest.approx(0.9)
@@ -192,7 +192,7 @@ def test_target_bounds_and_aim():
         ({"knobs": ["friction"]}, r"knobs = \['friction'\] is not allowed"),
         ({"knobs": ["grain", "cohesion"]}, r"steer \['ucs'\] twice"),
         ({"start": {"tension": 0}}, r"start.tension = 0 is not allowed"),
-        ({"ci_method": "ae"}, r"ci_method = 'ae' is not allowed"),
+        ({"ci_method": "ci_lsr"}, r"ci_method = 'ci_lsr' is not read any more"),
         ({"rock": "basalt"}, r"unknown rock 'basalt'"),
         ({"specimen": {"width": 0}}, r"specimen.width = 0 is not allowed"),
         ({"speed": 1}, r"unknown key\(s\) \['speed'\]"),
@@ -212,7 +212,7 @@ def test_every_knob_steers_a_known_quantity():
 
 
 def test_a_calibration_continues_from_its_rounds(tmp_path):
-    data = {"rock": "ldb-granite", "seeds": [1, 2], "ci_method": "ci_lsr", "targets": LDB}
+    data = {"rock": "ldb-granite", "seeds": [1, 2], "targets": LDB}
     short = spec_from_dict(data | {"max_rounds": 2}, "t.toml")
     first = calibrate(short, tmp_path / "a", workers=2, runner=power_law_model, quiet=True)
     assert not first["converged"] and len(first["rounds"]) == 2

@@ -4,6 +4,7 @@ uninterrupted run, for 1 or 2 threads; damaged files give a clear error."""
 
 from __future__ import annotations
 
+import json
 import warnings
 
 import numpy as np
@@ -37,6 +38,16 @@ def _quiet(fn, *args, **kw):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # quasi-static notes: not what is tested here
         return fn(*args, **kw)
+
+
+def _same_summary(a: dict, b: dict) -> bool:
+    """Equal summaries but for the wall time, NaN equal to NaN (a threshold a short test does
+    not reach): compared as their JSON text, which writes every float exactly."""
+    drop = {"wall_time_s"}
+    text = [
+        json.dumps({k: v for k, v in s.items() if k not in drop}, sort_keys=True) for s in (a, b)
+    ]
+    return text[0] == text[1]
 
 
 def _engine_arrays(sim) -> dict[str, np.ndarray]:
@@ -103,10 +114,7 @@ def test_interrupted_ucs_resumes_to_the_same_result(specimen_file, tmp_path, thr
     assert len(whole.cracks["step"]) > 0, "the run must crack to test the crack log"
     assert len(whole.history["step"]) > 16, "the resumed part must be longer than the first"
     _assert_same(_engine_arrays(rest.specimen.sim), _engine_arrays(whole.specimen.sim))
-    drop = {"wall_time_s"}
-    assert {k: v for k, v in rest.summary.items() if k not in drop} == {
-        k: v for k, v in whole.summary.items() if k not in drop
-    }
+    assert _same_summary(rest.summary, whole.summary)
     assert len(rest.snapshots) == len(whole.snapshots)
 
 
@@ -218,10 +226,7 @@ def test_same_seed_same_specimen_and_result_for_1_and_2_threads():
     _assert_same(_engine_arrays(a.sim), _engine_arrays(b.sim))
     for k in ra.history:
         np.testing.assert_array_equal(ra.history[k], rb.history[k], err_msg=k)
-    drop = {"wall_time_s"}
-    assert {k: v for k, v in ra.summary.items() if k not in drop} == {
-        k: v for k, v in rb.summary.items() if k not in drop
-    }
+    assert _same_summary(ra.summary, rb.summary)
 
 
 def test_stop_in_the_first_chunks_keeps_partial_results(specimen_file, tmp_path):

@@ -33,7 +33,7 @@ from hypothesis.extra import numpy as hnp
 
 import gbmpp
 from gbmpp import cli, rocks
-from gbmpp.analysis import analyse_compression
+from gbmpp.analysis import THRESHOLD_STRESSES, analyse_compression
 from gbmpp.rocks import GrainSize, LinearContact, Mineral, Rock
 
 EXAMPLES = {
@@ -1144,15 +1144,7 @@ def test_thresholds_on_random_curves(h: tuple[list[np.ndarray], dict[str, Any]])
     assert t.peak_stress == np.max(s1) and s1[t.peak_index] == t.peak_stress
     for key, value in t.as_dict().items():
         assert not math.isinf(value), key  # finite, or NaN where documented
-    for key in (
-        "ci_crack_onset",
-        "ci_crack_fraction",
-        "ci_lsr",
-        "ci_cvs",
-        "cd_volumetric",
-        "cd_axisymmetric",
-        "ci_lsr_area",
-    ):
+    for key in (*THRESHOLD_STRESSES, "elastic_low", "elastic_high"):
         value = getattr(t, key)
         assert math.isnan(value) or value in s1, key  # a stress on the curve
     assert math.isfinite(t.cd_volumetric) and math.isfinite(t.cd_axisymmetric)
@@ -1172,7 +1164,7 @@ def test_threshold_regressions() -> None:
     with pytest.raises(ValueError, match=r"crack_fraction = nan"):
         analyse_compression(s, s, s, s, crack_fraction=np.nan)
     t = analyse_compression(np.ones(20), -s / 2.4e11, s, np.zeros(20))  # ε_a does not vary
-    assert math.isnan(t.E) and math.isnan(t.nu) and math.isnan(t.ci_cvs)
+    assert math.isnan(t.E) and math.isnan(t.nu) and math.isnan(t.crack_initiation)
 
 
 # --------------------------------------------------------------------- make_specimen arguments

@@ -4,6 +4,7 @@ the current names."""
 
 from __future__ import annotations
 
+import json
 import warnings
 from pathlib import Path
 
@@ -11,6 +12,7 @@ import numpy as np
 import pytest
 
 import gbmpp
+from gbmpp.analysis import analyse_compression
 from gbmpp.io.legacy import HISTORY_0_1
 from gbmpp.protocols import read_checkpoint, resume
 from gbmpp.viz import report_figure
@@ -48,3 +50,19 @@ def test_a_0_1_output_folder_reads_with_the_current_names(result_0_1):
         res.history["cracks_smooth_joint_shear"], result_0_1["history/cracks_sj_shear"]
     )
     assert len(report_figure(res).axes) == 4
+
+
+def test_a_0_1_summary_gets_the_current_thresholds_and_keeps_its_own():
+    res = gbmpp.TestResult.load(LEGACY / "ucs_output_0.1.0")
+    h, s = res.history, res.summary
+    th = analyse_compression(h["axial_strain"], h["lateral_strain"], h["axial_stress"], h["cracks"])
+    assert s["crack_initiation_pa"] == th.crack_initiation or np.isnan(th.crack_initiation)
+    assert s["youngs_modulus_pa"] == th.E and s["thresholds"]["E"] == th.E
+    old = s["thresholds_0_1"]
+    written = json.loads((LEGACY / "ucs_output_0.1.0" / "summary.json").read_text())
+    assert old["ci_lsr"] == written["thresholds"]["ci_lsr"]
+    assert old["crack_initiation_pa"] == written["crack_initiation_pa"]
+    # definitions that only changed their names read the same from the 10-digit CSV
+    assert th.E_tangent50 == pytest.approx(old["E"], rel=1e-6)
+    assert th.ci_lsr_axisymmetric == pytest.approx(old["ci_lsr"], rel=1e-6)
+    assert th.cd_axisymmetric == pytest.approx(old["cd_axisymmetric"], rel=1e-6)

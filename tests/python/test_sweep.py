@@ -15,7 +15,7 @@ import pytest
 from conftest import small_rock
 
 from gbmpp import make_specimen
-from gbmpp.analysis import analyse_compression
+from gbmpp.analysis import THRESHOLD_STRESSES, analyse_compression
 from gbmpp.cli import main
 from gbmpp.genesis.cache import cached_packing
 from gbmpp.rocks import GrainSize
@@ -217,10 +217,10 @@ def test_cli_sweep_writes_the_table(tmp_path, capsys):
             h["axial_strain"], h["lateral_strain"], h["axial_stress"], h["cracks"]
         )
         assert t.peak_stress == float(r["peak_stress_pa"]) == np.max(h["axial_stress"])
-        assert t.cd_volumetric == float(r["cd_volumetric_pa"])
-        assert t.cd_axisymmetric == float(r["cd_axisymmetric_pa"])
-        for key in ("ci_lsr", "ci_lsr_area"):  # NaN where a curve has no departure: equal too
-            np.testing.assert_equal(getattr(t, key), float(r[f"{key}_pa"]))
+        for key in THRESHOLD_STRESSES:  # NaN where a curve has no departure: equal too
+            np.testing.assert_equal(getattr(t, key), float(r[f"{key}_pa"]), err_msg=key)
+        np.testing.assert_equal(t.crack_initiation, float(r["crack_initiation_pa"]))
+        assert t.crack_damage == float(r["crack_damage_pa"])
     assert main(["sweep", str(tmp_path / "missing.toml"), "--out", str(out)]) == 1
     assert "sweep file" in capsys.readouterr().err
 

@@ -40,7 +40,6 @@ def ldb_two_seeds(tmp_path_factory):
         {
             "rock": "ldb-granite",
             "seeds": [1, 2],
-            "ci_method": "ci_lsr",
             "targets": {"ucs": {"value": 200e6, "tolerance": 22e6}},
         },
         "v",
@@ -50,7 +49,7 @@ def ldb_two_seeds(tmp_path_factory):
         packing_cache=tmp_path_factory.mktemp("packings"),
     )
     assert all(r["status"] == "ok" for r in rows), [r["error"] for r in rows]
-    return measure(rows, "ci_lsr")
+    return measure(rows)
 
 
 @pytest.mark.parametrize(("quantity", "low", "high", "scatter"), MET, ids=[m[0] for m in MET])
@@ -89,7 +88,7 @@ def test_calibrate_recovers_a_perturbed_start(tmp_path):
     cache = tmp_path / "packings"
     truth_rows = run_local(tasks_for(probe, rock, "truth"), packing_cache=cache)
     assert all(r["status"] == "ok" for r in truth_rows), [r["error"] for r in truth_rows]
-    truth = measure(truth_rows, "ci_lsr")
+    truth = measure(truth_rows)
     spec = spec_from_dict(
         {
             "rock": rock.to_dict(),

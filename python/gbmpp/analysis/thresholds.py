@@ -1,35 +1,31 @@
-"""Elastic constants and crack thresholds from a compression history (Martin & Chandler 1994,
-Nicksiar & Martin 2012; docs/theory.md gives the definitions in full). Sign convention:
-compression positive, so lateral extension is a negative lateral strain and dilation lowers the
-volumetric strain. 2D: the
-volumetric strain is ε_v = ε_a + ε_l and the elastic one ε_v,el = (1 − ν)(σ1 + σ3)/E, so at
-constant σ3 its increment is (1 − ν)Δσ1/E.
+"""Elastic constants and crack thresholds of a compression history, by the definitions that
+docs/thresholds.md fixes (equations, sources, the biases each definition has by construction).
 
-Every method's value is reported under its name:
+Compression is positive, so lateral extension is a negative lateral strain and dilation lowers
+a volumetric strain. The model is 2D: discs of a fixed thickness t, read as plane stress, so its
+own volumetric strain is the area strain ε_a + ε_l, elastic (1 − ν)(σ1 + σ3)/E. Each quantity
+has one primary definition, in the summary as ``youngs_modulus_pa``, ``poisson_ratio``,
+``crack_initiation_pa`` and ``crack_damage_pa``, and named alternates (``THRESHOLDS``):
 
-- ``E`` — tangent of σ1–ε_a at 50 % of peak (least squares over ±5 % of peak, before peak);
-  ``nu`` = −dε_l/dε_a over the same window.
-- ``ci_crack_onset`` — σ1 at the first crack; ``ci_crack_fraction`` — σ1 where the crack count
-  first reaches a fraction (default 1 %) of the count at peak.
-- ``ci_lsr`` — lateral strain response (Nicksiar & Martin 2012): the chord from the origin to
-  the point at the laboratory's σcd (``cd_axisymmetric``) on σ1–ε_l; CI at the largest
-  lateral-strain departure from it. ``ci_lsr_area`` draws the chord to the 2D ``cd_volumetric``
-  instead (an earlier default; docs/theory.md).
-- ``ci_cvs`` — crack volumetric strain (Martin & Chandler 1994): ε_v,crack = ε_v − ε_v,el; CI
-  at the end of its flat portion, where it first departs from its level (the mean over 5–15 %
-  of peak, past the platens' seating transient) by more than a fraction (default 2 %) of its
-  largest departure before peak, searched from 15 % of peak.
-- ``cd_volumetric`` — σ1 at the reversal of ε_v (its maximum before peak; the peak itself when
-  ε_v rises to the end, as in most 2D UCS runs).
-- ``cd_axisymmetric`` — the same reversal of the lab's volumetric strain ε_a + 2ε_l, the 2D
-  lateral strain read as the radial strain of a cylinder (docs/theory.md). The 2D area strain
-  ε_a + ε_l turns only when the lateral tangent ratio −dε_l/dε_a reaches 1, the lab's volume
-  when it reaches 0.5, so the 2D σcd is not the lab's σcd: compare lab targets with this one.
+- ``E``, ``nu`` (primary): least squares over the elastic window, the crack-free part of the
+  loading from 5 % of the peak deviator (past the platens' seating) to the last sample before
+  the crack count reaches `crack_fraction` of its value at the peak, at most to 50 % of peak.
+  ``E_tangent50``, ``nu_tangent50``: the ISRM tangent over (50 ± 5) % of peak.
+- ``ci_cvs_volumetric`` (primary σci): the crack area strain ε_A − ε_A,el, with the elastic part
+  from ``E`` and ``nu``, departs into dilation by more than `cvs_fraction` of the elastic area
+  strain at peak (or 3 × its rms in the elastic window, if larger) and stays there to the peak.
+  ``ci_cvs_axisymmetric``: the same on the lab's formula ε_a + 2ε_l, elastic (1 − 2ν)q/E.
+- ``ci_lsr_volumetric``, ``ci_lsr_axisymmetric``: the lateral strain response (Nicksiar &
+  Martin 2012), the largest departure of ε_l from the chord to the point at ``cd_volumetric``
+  or ``cd_axisymmetric``.
+- ``ci_crack_onset``: the first crack; ``ci_crack_fraction``: `crack_fraction` of the cracks at
+  peak (the onset of cracking).
+- ``cd_volumetric`` (primary σcd): the reversal of ε_a + ε_l (its maximum before peak; the peak
+  itself when it rises to the end); ``cd_axisymmetric``: the reversal of ε_a + 2ε_l.
 
-LSR and CVS return NaN when the departure they look for stays below 1e-3 of the axial strain at
-peak (an elastic curve has none); the strain bands are taken on the deviator σ1 − σ3. ``E`` and
-``nu`` are NaN when the axial strain does not vary over the window (no slope to fit), and CVS is
-NaN then or when E is not > 0. Every returned value is finite or NaN.
+Stresses are σ1 at the picked sample; the strain bands are taken on the deviator σ1 − σ3, at the
+constant σ3 of a biaxial test. A definition that finds nothing gives NaN (an elastic curve has no
+crack initiation; a window with under 3 samples gives no E); every value is finite or NaN.
 
 Bad input raises ValueError naming the argument: arrays that are not 1-D numbers of one length
 >= 5, non-finite entries (a NaN or inf in a history is a failed run, not data), a deviator that
@@ -40,58 +36,78 @@ outside (0, 1).
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
+from typing import Any
 
 import numpy as np
 
-NOISE_FLOOR = 1e-3  # × the axial strain at peak: smaller departures are round-off
+from gbmpp.analysis import pickers as pick
+
+# every reported threshold, with what it is (the summary's ``thresholds`` table; Pa unless 1)
+THRESHOLDS: dict[str, str] = {
+    "peak_stress": "σc, the peak of σ1",
+    "E": "E, elastic window (primary)",
+    "nu": "ν, elastic window (primary), 1",
+    "elastic_low": "σ1 at the elastic window's first sample",
+    "elastic_high": "σ1 at the elastic window's last sample",
+    "E_tangent50": "E, tangent at 50 % of peak (ISRM)",
+    "nu_tangent50": "ν, tangent at 50 % of peak (ISRM), 1",
+    "ci_cvs_volumetric": "σci, crack area strain ε_a + ε_l (primary)",
+    "ci_cvs_axisymmetric": "σci, crack volumetric strain ε_a + 2ε_l (lab formula)",
+    "ci_lsr_volumetric": "σci, lateral strain response, chord to the 2D σcd",
+    "ci_lsr_axisymmetric": "σci, lateral strain response, chord to the lab-formula σcd",
+    "ci_crack_onset": "σ1 at the first crack",
+    "ci_crack_fraction": "σ1 where the crack count reaches 1 % of the count at peak",
+    "cd_volumetric": "σcd, reversal of ε_a + ε_l (primary)",
+    "cd_axisymmetric": "σcd, reversal of ε_a + 2ε_l (lab formula)",
+}
+# the σci and σcd readings, every definition (a sweep's columns <name>_pa)
+THRESHOLD_STRESSES = tuple(k for k in THRESHOLDS if k.startswith(("ci_", "cd_")))
+# the summary's crack_initiation_pa and crack_damage_pa
+PRIMARY = {"crack_initiation": "ci_cvs_volumetric", "crack_damage": "cd_volumetric"}
 
 
 @dataclass(frozen=True)
 class Thresholds:
-    peak_stress: float  # Pa
+    """The values of THRESHOLDS (Pa, ν in 1) and the index of the peak sample."""
+
+    peak_stress: float
     peak_index: int
-    E: float  # Pa
+    E: float
     nu: float
-    ci_crack_onset: float  # Pa (nan without cracks)
+    elastic_low: float
+    elastic_high: float
+    E_tangent50: float
+    nu_tangent50: float
+    ci_cvs_volumetric: float
+    ci_cvs_axisymmetric: float
+    ci_lsr_volumetric: float
+    ci_lsr_axisymmetric: float
+    ci_crack_onset: float
     ci_crack_fraction: float
-    ci_lsr: float
-    ci_cvs: float
     cd_volumetric: float
-    cd_axisymmetric: float  # Pa
-    ci_lsr_area: float  # Pa, LSR with the chord to cd_volumetric
+    cd_axisymmetric: float
+
+    @property
+    def crack_initiation(self) -> float:
+        return float(getattr(self, PRIMARY["crack_initiation"]))
+
+    @property
+    def crack_damage(self) -> float:
+        return float(getattr(self, PRIMARY["crack_damage"]))
 
     def as_dict(self) -> dict[str, float]:
         return {k: float(v) for k, v in asdict(self).items()}
 
-
-def _window(
-    stress: np.ndarray, peak: int, at: float, half_width: float, minimum: int = 3
-) -> np.ndarray:
-    """Indices before peak with stress within (at ± half_width)·peak; widened to the nearest
-    `minimum` points when the sampling is coarse."""
-    pre = stress[: peak + 1]
-    target = at * stress[peak]
-    sel = np.flatnonzero(np.abs(pre - target) <= half_width * stress[peak])
-    if len(sel) < minimum:
-        sel = np.sort(np.argsort(np.abs(pre - target))[:minimum])
-    return sel
-
-
-def _slope(x: np.ndarray, y: np.ndarray) -> float:
-    """Least-squares slope dy/dx, NaN when x does not vary or the slope overflows (np.polyfit
-    warns, RankWarning, and can return garbage there)."""
-    sx, sy = float(np.max(np.abs(x))), float(np.max(np.abs(y)))
-    if sx == 0.0:
-        return float("nan")
-    if sy == 0.0:
-        return 0.0
-    u, v = x / sx, y / sy  # scaled to [-1, 1]: no overflow in the sums of squares
-    du, dv = u - u.mean(), v - v.mean()
-    den = float(np.dot(du, du))
-    if den == 0.0:
-        return float("nan")
-    slope = float(np.dot(du, dv)) / den * (sy / sx)
-    return slope if np.isfinite(slope) else float("nan")
+    def summary(self) -> dict[str, Any]:
+        """The summary's keys for a compression test: the primary values and the table."""
+        return {
+            "peak_stress_pa": self.peak_stress,
+            "youngs_modulus_pa": self.E,
+            "poisson_ratio": self.nu,
+            "crack_initiation_pa": self.crack_initiation,
+            "crack_damage_pa": self.crack_damage,
+            "thresholds": self.as_dict(),
+        }
 
 
 def _history(name: str, values: object) -> np.ndarray:
@@ -135,11 +151,6 @@ def _parameter(name: str, value: float, lo: float, hi: float, hi_open: bool) -> 
     return x
 
 
-def _first_crossing(values: np.ndarray, level: float) -> int | None:
-    hit = np.flatnonzero(values >= level)
-    return int(hit[0]) if len(hit) else None
-
-
 def analyse_compression(
     axial_strain: np.ndarray,
     lateral_strain: np.ndarray,
@@ -148,10 +159,13 @@ def analyse_compression(
     *,
     confinement: float = 0.0,
     crack_fraction: float = 0.01,
-    cvs_fraction: float = 0.02,
+    cvs_fraction: float = 0.01,
 ) -> Thresholds:
     """Thresholds of a uniaxial (confinement 0) or biaxial compression history; arrays (n,) in
-    order of loading. σ1 is `axial_stress`; the deviator σ1 − σ3 is used for E and ν."""
+    order of loading, strains from the start of axial loading (1), σ1 `axial_stress` (Pa),
+    `cracks` the cumulative crack count. `crack_fraction` sets the onset of cracking (and so
+    the end of the elastic window), `cvs_fraction` the crack-strain tolerance as a fraction of
+    the elastic volumetric strain at peak."""
     ea = _history("axial_strain", axial_strain)
     el = _history("lateral_strain", lateral_strain)
     s1 = _history("axial_stress", axial_stress)
@@ -183,66 +197,55 @@ def _analyse(
     crack_fraction: float,
     cvs_fraction: float,
 ) -> Thresholds:
-    dev = s1 - confinement
+    q = s1 - confinement
     peak = int(np.argmax(s1))
-    if not dev[peak] > 0:
+    if not q[peak] > 0:
         raise ValueError(
             f"axial_stress peaks at {s1[peak] + 0.0:.6g} Pa (index {peak}), not "
             f"above the confinement {confinement:.6g} Pa: the history holds no "
             "loading"
         )
-    sel = _window(dev, peak, 0.5, 0.05)
-    e_mod = _slope(ea[sel], dev[sel])
-    nu = -_slope(ea[sel], el[sel])
+    nan = float("nan")
+    onset_i = pick.first_crossing(nc[: peak + 1], 0.5)
+    frac_i = pick.first_crossing(nc[: peak + 1], max(crack_fraction * nc[peak], 0.5))
+    window = pick.elastic_window(q, peak, frac_i)
+    e_mod, nu = pick.elastic_constants(ea, el, q, window)
+    tangent = pick.tangent_window(q, peak)
+    e_t50, nu_t50 = pick.elastic_constants(ea, el, q, tangent)
 
-    # crack damage: volumetric strain reversal before peak
-    ev = ea + el
-    cd_i = int(np.argmax(ev[: peak + 1]))
-    cd = float(s1[cd_i])
-    cd_axi_i = int(np.argmax((ev + el)[: peak + 1]))  # ε_a + 2ε_l
-    cd_axi = float(s1[cd_axi_i])
+    ev_area, ev_axi = ea + el, ea + 2.0 * el
+    cd_i, cd_axi_i = pick.reversal(ev_area, peak), pick.reversal(ev_axi, peak)
 
-    # crack counts
-    onset_i = _first_crossing(nc[: peak + 1], 0.5)
-    frac_i = _first_crossing(nc[: peak + 1], max(crack_fraction * nc[peak], 0.5))
-    ci_onset = float(s1[onset_i]) if onset_i is not None else float("nan")
-    ci_frac = float(s1[frac_i]) if frac_i is not None else float("nan")
+    ci_cvs: dict[str, float] = {}
+    for name, ev, factor in (
+        ("volumetric", ev_area, 1.0 - nu),
+        ("axisymmetric", ev_axi, 1.0 - 2.0 * nu),
+    ):
+        compliance = factor / e_mod  # dε_v,el/dq at constant σ3
+        ci_cvs[name] = nan
+        if len(window) and e_mod > 0 and compliance > 0:
+            crack = pick.crack_strain(ev, q, compliance, window)
+            tolerance = cvs_fraction * compliance * q[peak]
+            ci_cvs[name] = pick.crack_strain_onset(s1, q, crack, window, peak, tolerance)
 
-    # a departure below this strain is round-off, not cracking: no threshold then
-    floor = NOISE_FLOOR * max(abs(ea[peak] - ea[0]), 1e-300)
-
-    # lateral strain response: departure from the chord origin → (ε_l(cd), σcd); the lab's
-    # chord ends at its own σcd, the reversal of ε_a + 2ε_l
-    ci_lsr = _lsr(el, dev, s1, cd_axi_i, floor)
-    ci_lsr_area = _lsr(el, dev, s1, cd_i, floor)
-
-    # crack volumetric strain
-    # strains count from the start of axial loading, at constant σ3: Δε_v,el = (1 − ν)Δσ1/E
-    ci_cvs = float("nan")
-    if np.isfinite(nu) and e_mod > 0:  # the elastic strain needs a modulus
-        crack = (ev - ev[0]) - (1.0 - nu) * (s1 - s1[0]) / e_mod
-        # the flat portion's level from 5–15 % of peak (the start of loading carries the platens'
-        # seating transient), searched from 15 % of peak on
-        pre_s, pre = dev[: peak + 1], crack[: peak + 1]  # bands on the deviator (biaxial: σ1 − σ3)
-        base_band = (pre_s >= 0.05 * dev[peak]) & (pre_s <= 0.15 * dev[peak])
-        base = float(np.mean(pre[base_band])) if np.any(base_band) else 0.0
-        search = pre_s >= 0.15 * dev[peak]
-        depart = np.abs(pre - base) * search
-        if np.all(np.isfinite(depart)) and np.max(depart) > floor:
-            out = np.flatnonzero(depart > cvs_fraction * np.max(depart))
-            ci_cvs = float(s1[out[0]])
+    # a lateral departure below this strain is round-off, not cracking: no threshold then
+    floor = pick.ROUND_OFF * max(abs(ea[peak] - ea[0]), 1e-300)
+    window_s1 = s1[window] if len(window) else np.array([nan])
     return Thresholds(
-        float(s1[peak]), peak, e_mod, nu, ci_onset, ci_frac, ci_lsr, ci_cvs, cd, cd_axi, ci_lsr_area
+        peak_stress=float(s1[peak]),
+        peak_index=peak,
+        E=e_mod,
+        nu=nu,
+        elastic_low=float(window_s1[0]),
+        elastic_high=float(window_s1[-1]),
+        E_tangent50=e_t50,
+        nu_tangent50=nu_t50,
+        ci_cvs_volumetric=ci_cvs["volumetric"],
+        ci_cvs_axisymmetric=ci_cvs["axisymmetric"],
+        ci_lsr_volumetric=pick.lateral_strain_response(el, q, s1, cd_i, floor),
+        ci_lsr_axisymmetric=pick.lateral_strain_response(el, q, s1, cd_axi_i, floor),
+        ci_crack_onset=float(s1[onset_i]) if onset_i is not None else nan,
+        ci_crack_fraction=float(s1[frac_i]) if frac_i is not None else nan,
+        cd_volumetric=float(s1[cd_i]),
+        cd_axisymmetric=float(s1[cd_axi_i]),
     )
-
-
-def _lsr(el: np.ndarray, dev: np.ndarray, s1: np.ndarray, cd_i: int, floor: float) -> float:
-    """σ1 at the largest departure of ε_l from the chord origin → (ε_l, σ) at index cd_i; NaN
-    when the chord has no two distinct ends or the departure stays below `floor`."""
-    if not (cd_i > 0 and dev[cd_i] > 0 and dev[cd_i] != dev[0]):
-        return float("nan")
-    ref = el[0] + (el[cd_i] - el[0]) * (dev[: cd_i + 1] - dev[0]) / (dev[cd_i] - dev[0])
-    gap = np.abs(ref - el[: cd_i + 1])
-    if not (np.all(np.isfinite(gap)) and np.max(gap) > floor):
-        return float("nan")
-    return float(s1[int(np.argmax(gap))])

@@ -11,8 +11,10 @@ import argparse
 import time
 import warnings
 from pathlib import Path
+from typing import Any
 
 from gbmpp import rocks
+from gbmpp.analysis import PRIMARY, THRESHOLD_STRESSES, THRESHOLDS
 from gbmpp.genesis import DEFAULT_HEIGHT, DEFAULT_WIDTH, make_specimen
 from gbmpp.protocols import ucs
 from gbmpp.viz import plot_specimen
@@ -41,27 +43,9 @@ def main(argv: list[str] | None = None) -> None:
         res = ucs(spec, progress=True)
     res.save(args.out)
     t2 = time.perf_counter()
-    s, th = res.summary, res.summary["thresholds"]
+    s = res.summary
     print(f"UCS test ({s['steps']} steps, {t2 - t1:.0f} s):")
-    print(f"  peak stress        {s['peak_stress_pa'] / 1e6:8.1f} MPa")
-    print(f"  Young's modulus    {s['youngs_modulus_pa'] / 1e9:8.1f} GPa (tangent at 50 % of peak)")
-    print(f"  Poisson's ratio    {s['poisson_ratio']:8.3f}")
-    for key, name in (
-        ("ci_lsr", "lateral strain response, chord to the lab σcd"),
-        ("ci_lsr_area", "lateral strain response, chord to the 2D σcd"),
-        ("ci_cvs", "crack volumetric"),
-        ("ci_crack_onset", "first crack"),
-        ("ci_crack_fraction", "1 % of cracks"),
-    ):
-        print(f"  sigma_ci           {th[key] / 1e6:8.1f} MPa ({name})")
-    print(
-        f"  sigma_cd           {th['cd_volumetric'] / 1e6:8.1f} MPa (2D volumetric reversal, "
-        "ε_a + ε_l)"
-    )
-    print(
-        f"  sigma_cd           {th['cd_axisymmetric'] / 1e6:8.1f} MPa (lab volumetric reversal, "
-        "ε_a + 2ε_l)"
-    )
+    _print_thresholds(s)
     print(
         f"  cracks             {s['cracks']:8d} ({s['cracks_parallel_bond']} in parallel bonds "
         f"(intragrain), {s['cracks_smooth_joint']} in smooth joints (grain boundaries); "
@@ -72,9 +56,34 @@ def main(argv: list[str] | None = None) -> None:
     print(
         f"wrote {args.out}/specimen.png, report.png, summary.json, results.h5, history.csv, "
         f"cracks.csv, vtk/ ({t2 - t0:.0f} s in all). LdB laboratory: UCS 200 ± 22 MPa, "
-        "E 69 ± 6 GPa, ν 0.26 ± 0.06, σci/σc 0.39–0.47, σcd/σc 0.70–0.80 (five seeds against "
+        "E 69 ± 6 GPa, ν 0.26 ± 0.06, σci/σc 0.39–0.47, σcd/σc 0.70–0.80 (the preset against "
         "them: docs/validation.md)."
     )
+
+
+def _print_thresholds(s: dict[str, Any]) -> None:
+    """The primary values (docs/thresholds.md), then every other reading under its name."""
+    th, peak = s["thresholds"], s["peak_stress_pa"]
+
+    def ratio(v: float) -> str:
+        return f"{v / 1e6:8.1f} MPa = {v / peak:.2f} σc"
+
+    print(f"  peak stress σc     {peak / 1e6:8.1f} MPa")
+    print(
+        f"  Young's modulus E  {s['youngs_modulus_pa'] / 1e9:8.1f} GPa (elastic window "
+        f"{th['elastic_low'] / 1e6:.0f}–{th['elastic_high'] / 1e6:.0f} MPa; tangent at 50 % of "
+        f"peak {th['E_tangent50'] / 1e9:.1f} GPa)"
+    )
+    print(
+        f"  Poisson's ratio ν  {s['poisson_ratio']:8.3f} (elastic window; tangent at 50 % of "
+        f"peak {th['nu_tangent50']:.3f})"
+    )
+    for name, symbol in (("crack_initiation", "σci"), ("crack_damage", "σcd")):
+        print(f"  {symbol:18s} {ratio(s[name + '_pa'])} ({THRESHOLDS[PRIMARY[name]]})")
+    print("  other readings:")
+    for key in THRESHOLD_STRESSES:
+        if key not in PRIMARY.values():
+            print(f"    {key:20s} {ratio(th[key])} ({THRESHOLDS[key]})")
 
 
 if __name__ == "__main__":

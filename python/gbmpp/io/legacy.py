@@ -7,6 +7,8 @@ from typing import Any
 
 import numpy as np
 
+from gbmpp.analysis import analyse_compression
+
 # history columns (history.csv, results.h5, test checkpoints)
 HISTORY_0_1 = {
     "cracks_pb_tension": "cracks_parallel_bond_tension",
@@ -34,6 +36,8 @@ CRACK_COUNTS_0_1 = {
 
 # the arrays of a VTK snapshot (test checkpoints)
 SNAPSHOT_0_1 = {"grain": "grains", "mineral": "minerals"}
+# the summary's values whose definitions changed after 0.1.0
+PRIMARY_KEYS = ("youngs_modulus_pa", "poisson_ratio", "crack_initiation_pa", "crack_damage_pa")
 
 
 def renamed(table: dict[str, Any], names: dict[str, str]) -> dict[str, Any]:
@@ -45,10 +49,25 @@ def upgrade_history(history: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     return renamed(history, HISTORY_0_1)
 
 
-def upgrade_summary(summary: dict[str, Any]) -> dict[str, Any]:
-    """A 0.1.0 summary's ``cracks`` table as the flat crack counts of now."""
+def upgrade_summary(summary: Any, history: dict[str, np.ndarray]) -> dict[str, Any]:
+    """A 0.1.0 summary with the flat crack counts of now and, for a compression test, its
+    thresholds picked again from its `history` by the current definitions (docs/thresholds.md);
+    its own values stay under ``thresholds_0_1``."""
+    if not isinstance(summary, dict):
+        return summary  # not a summary: the reader says so
     cracks = summary.get("cracks")
-    if not isinstance(cracks, dict):
+    if isinstance(cracks, dict):
+        summary = {k: v for k, v in summary.items() if k != "cracks"} | renamed(
+            cracks, SUMMARY_CRACKS_0_1
+        )
+    old = summary.get("thresholds")
+    if summary.get("test") not in ("ucs", "biaxial") or not isinstance(old, dict):
         return summary
-    flat = {k: v for k, v in summary.items() if k != "cracks"}
-    return flat | renamed(cracks, SUMMARY_CRACKS_0_1)
+    columns = ("axial_strain", "lateral_strain", "axial_stress", "cracks")
+    if "ci_lsr_area" not in old or not all(c in history for c in columns):
+        return summary  # 0.1.0 wrote ci_lsr_area, the current definitions do not
+    th = analyse_compression(
+        *(history[c] for c in columns), confinement=summary.get("confinement_pa", 0.0)
+    )
+    kept = {k: summary[k] for k in PRIMARY_KEYS if k in summary}
+    return summary | th.summary() | {"thresholds_0_1": old | kept}

@@ -95,7 +95,8 @@ class TestResult:
             raise ValueError(f"{path} is an HDF5 file but not gbmpp results")
         history = {k.split("/", 1)[1]: v for k, v in data.items() if k.startswith("history/")}
         cracks = {k.split("/", 1)[1]: v for k, v in data.items() if k.startswith("cracks/")}
-        return cls(upgrade_summary(json.loads(attrs["summary"])), upgrade_history(history), cracks)
+        history = upgrade_history(history)
+        return cls(upgrade_summary(json.loads(attrs["summary"]), history), history, cracks)
 
     @classmethod
     def load(cls, out: str | Path) -> TestResult:
@@ -111,9 +112,10 @@ class TestResult:
             ) from None
         except (json.JSONDecodeError, ValueError) as err:
             raise ValueError(f"{out} holds a damaged result file: {err}") from None
-        summary = upgrade_summary(summary)
+        history = upgrade_history(history)
+        summary = upgrade_summary(summary, history)
         _check_summary(summary, out / "summary.json")
-        return cls(summary, upgrade_history(history), cracks)
+        return cls(summary, history, cracks)
 
 
 def _check_summary(summary: Any, path: Path) -> None:

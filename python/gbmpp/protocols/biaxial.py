@@ -166,18 +166,16 @@ def finish_biaxial(state: TestState, reason: str) -> TestResult:
             f"percentile) before peak (target {100 * CONFINEMENT_TOLERANCE:.0f} %)"
         )
     cracks = cracks_since(load)
-    summary = base_summary(state, cracks, reason, notes) | {
-        "confinement_pa": confinement,
-        "peak_stress_pa": th.peak_stress,
-        "youngs_modulus_pa": th.E,
-        "poisson_ratio": th.nu,
-        "crack_initiation_pa": th.ci_lsr,
-        "crack_damage_pa": th.cd_axisymmetric,
-        "thresholds": th.as_dict(),
-        "confinement_error_before_peak": held,
-        "platen_imbalance_before_peak": imbalance(h, th.peak_index),
-        "specimen": {"width_m": load.width0, "height_m": load.height0},
-    }
+    summary = (
+        base_summary(state, cracks, reason, notes)
+        | th.summary()
+        | {
+            "confinement_pa": confinement,
+            "confinement_error_before_peak": held,
+            "platen_imbalance_before_peak": imbalance(h, th.peak_index),
+            "specimen": {"width_m": load.width0, "height_m": load.height0},
+        }
+    )
     return TestResult(summary, h, cracks, spec, notes, load.snapshots)
 
 

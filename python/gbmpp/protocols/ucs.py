@@ -94,18 +94,16 @@ def finish_ucs(state: TestState, reason: str) -> TestResult:
     for n in notes:
         warnings.warn(n, stacklevel=3)
     cracks = cracks_since(load)
-    summary = base_summary(state, cracks, reason, notes) | {
-        "peak_stress_pa": th.peak_stress,
-        "youngs_modulus_pa": th.E,
-        "poisson_ratio": th.nu,
-        "crack_initiation_pa": th.ci_lsr,
-        "crack_damage_pa": th.cd_axisymmetric,
-        "thresholds": th.as_dict(),
-        "platen_imbalance_before_peak": imbalance(h, th.peak_index),
-        "specimen": {"width_m": load.width0, "height_m": load.height0},
-        "interpretation": "2D (plane stress): E and ν are the specimen's in-plane moduli",
-        "numerics": {"timestep_safety": spec.sim.safety, "damping": spec.sim.damping},
-    }
+    summary = (
+        base_summary(state, cracks, reason, notes)
+        | th.summary()
+        | {
+            "platen_imbalance_before_peak": imbalance(h, th.peak_index),
+            "specimen": {"width_m": load.width0, "height_m": load.height0},
+            "interpretation": "2D (plane stress): E and ν are the specimen's in-plane moduli",
+            "numerics": {"timestep_safety": spec.sim.safety, "damping": spec.sim.damping},
+        }
+    )
     return TestResult(summary, h, cracks, spec, notes, load.snapshots)
 
 

@@ -82,7 +82,7 @@ def tasks_for(spec: CalibrationSpec, rock: Rock, label: str) -> list[Task]:
     return tasks
 
 
-def measure(rows: Sequence[Mapping[str, Any]], ci_method: str) -> dict[str, Any]:
+def measure(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     """Seed means (and sample standard deviations) of every quantity from a round's rows; a
     failed row is named in ``failed`` and left out of the means."""
     ucs = [r for r in rows if r["test"] == "ucs" and r["status"] == "ok"]
@@ -93,9 +93,9 @@ def measure(rows: Sequence[Mapping[str, Any]], ci_method: str) -> dict[str, Any]
         "E": [r["youngs_modulus_pa"] for r in ucs],
         "nu": [r["poisson_ratio"] for r in ucs],
         "bts": [r["tensile_strength_pa"] for r in bts],
-        "ci_ratio": [r[f"{ci_method}_pa"] / r["peak_stress_pa"] for r in ucs],
-        # σcd as the laboratory measures it: the reversal of ε_a + 2ε_l (docs/theory.md)
-        "cd_ratio": [r["cd_axisymmetric_pa"] / r["peak_stress_pa"] for r in ucs],
+        # the primary definitions (docs/thresholds.md)
+        "ci_ratio": [r["crack_initiation_pa"] / r["peak_stress_pa"] for r in ucs],
+        "cd_ratio": [r["crack_damage_pa"] / r["peak_stress_pa"] for r in ucs],
     }
     out: dict[str, Any] = {"failed": [r["name"] for r in rows if r["status"] != "ok"]}
     for k, v in per.items():
@@ -245,7 +245,7 @@ def calibrate(
         for r in rows:
             r["round"] = rnd
         all_rows += rows
-        measured = measure(rows, spec.ci_method)
+        measured = measure(rows)
         met = {q: t.met(measured.get(q, math.nan)) for q, t in spec.targets.items()}
         history.append(
             {

@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from gbmpp import rocks
+from gbmpp.analysis import THRESHOLD_STRESSES
 from gbmpp.protocols.registry import protocol_arguments
 from gbmpp.rocks import Rock
 from gbmpp.rocks.heterogeneity import design_heterogeneity, grain_size_level
@@ -47,12 +48,11 @@ STUDY_COLUMNS = (
     "peak_stress_pa",
     "youngs_modulus_pa",
     "poisson_ratio",
-    "ci_lsr_pa",
-    "ci_lsr_area_pa",
-    "ci_cvs_pa",
-    "ci_crack_fraction_pa",
-    "cd_volumetric_pa",
-    "cd_axisymmetric_pa",
+    "crack_initiation_pa",
+    "crack_damage_pa",
+    "youngs_modulus_tangent50_pa",
+    "poisson_ratio_tangent50",
+    *(f"{k}_pa" for k in THRESHOLD_STRESSES),
     "tensile_strength_pa",
     "cracks_at_peak_parallel_bond",
     "cracks_at_peak_smooth_joint",
@@ -60,9 +60,8 @@ STUDY_COLUMNS = (
     "cracks_smooth_joint",
 )
 FITTED = (
-    "ci_lsr_pa",
-    "cd_volumetric_pa",
-    "cd_axisymmetric_pa",
+    "crack_initiation_pa",
+    "crack_damage_pa",
     "peak_stress_pa",
     "youngs_modulus_pa",
     "tensile_strength_pa",
@@ -216,9 +215,9 @@ _MD_UCS = (
     ("H", "H (realised)", 1.0),
     ("n_joints", "grain-boundary contacts", 1.0),
     ("peak_stress_pa", "σc, MPa", 1e6),
-    ("ci_lsr_pa", "σci LSR, MPa", 1e6),
-    ("cd_volumetric_pa", "σcd (ε_a + ε_l), MPa", 1e6),
-    ("cd_axisymmetric_pa", "σcd (ε_a + 2ε_l), MPa", 1e6),
+    ("crack_initiation_pa", "σci, MPa", 1e6),
+    ("crack_damage_pa", "σcd, MPa", 1e6),
+    ("ci_crack_fraction_pa", "onset of cracking (1 %), MPa", 1e6),
     ("youngs_modulus_pa", "E, GPa", 1e9),
     ("poisson_ratio", "ν", 1.0),
     ("cracks_at_peak_parallel_bond", "intragrain cracks at peak", 1.0),

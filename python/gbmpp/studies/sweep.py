@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from gbmpp.analysis import THRESHOLD_STRESSES
 from gbmpp.engine import CRACK_COUNTS, CrackFamily, CrackMode
 from gbmpp.genesis import DEFAULT_DIAMETER, DEFAULT_HEIGHT, DEFAULT_WIDTH, make_specimen
 from gbmpp.protocols import NAMES, protocol
@@ -88,12 +89,11 @@ def result_row(
         "peak_stress_pa": summary["peak_stress_pa"],
         "youngs_modulus_pa": summary.get("youngs_modulus_pa", math.nan),
         "poisson_ratio": summary.get("poisson_ratio", math.nan),
-        "ci_lsr_pa": th.get("ci_lsr", math.nan),
-        "ci_lsr_area_pa": th.get("ci_lsr_area", math.nan),
-        "ci_cvs_pa": th.get("ci_cvs", math.nan),
-        "ci_crack_fraction_pa": th.get("ci_crack_fraction", math.nan),
-        "cd_volumetric_pa": th.get("cd_volumetric", math.nan),
-        "cd_axisymmetric_pa": th.get("cd_axisymmetric", math.nan),
+        "crack_initiation_pa": summary.get("crack_initiation_pa", math.nan),
+        "crack_damage_pa": summary.get("crack_damage_pa", math.nan),
+        "youngs_modulus_tangent50_pa": th.get("E_tangent50", math.nan),
+        "poisson_ratio_tangent50": th.get("nu_tangent50", math.nan),
+        **{f"{k}_pa": th.get(k, math.nan) for k in THRESHOLD_STRESSES},
         "tensile_strength_pa": summary.get("tensile_strength_pa", math.nan),
         "max_stress_pa": summary.get("max_stress_pa", summary["peak_stress_pa"]),
         **{k: summary[k] for k in CRACK_COUNTS},

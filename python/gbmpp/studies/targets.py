@@ -20,7 +20,6 @@ from gbmpp.util.validate import finite, finite_positive
 
 # measured quantity -> how it is computed from the seed-mean table (SI units)
 QUANTITIES = ("ucs", "E", "nu", "bts", "ucs_bts", "ci_ratio", "cd_ratio")
-CI_METHODS = ("ci_lsr", "ci_cvs", "ci_crack_fraction")
 # knob -> (target it steers, prior sensitivity d log y / d log f, allowed range of s)
 KNOBS: dict[str, tuple[str, float, tuple[float, float]]] = {
     "stiffness": ("E", 0.9, (0.6, 1.3)),
@@ -95,7 +94,6 @@ class CalibrationSpec:
     max_rounds: int = 8
     start: dict[str, float] = field(default_factory=dict)  # starting knob factors
     knobs: list[str] = field(default_factory=lambda: list(DEFAULT_KNOBS))
-    ci_method: str = "ci_cvs"
     width: float = DEFAULT_WIDTH
     height: float = DEFAULT_HEIGHT
     diameter: float = DEFAULT_DIAMETER
@@ -139,13 +137,18 @@ def spec_from_dict(data: Mapping[str, Any], source: str = "targets") -> Calibrat
         "max_rounds",
         "start",
         "knobs",
-        "ci_method",
         "targets",
         "report",
         "specimen",
         "ucs",
         "brazilian",
     ]
+    if "ci_method" in data:  # the σci definition is not a calibration's choice
+        raise ValueError(
+            f"{source}: ci_method = {data['ci_method']!r} is not read any more: ci_ratio compares "
+            "the summary's crack_initiation_pa (its definition: docs/thresholds.md) with its "
+            "target; remove the line"
+        )
     data = check_table(data, allowed, source)
     if "targets" not in data or not isinstance(data["targets"], Mapping) or not data["targets"]:
         raise ValueError(
@@ -191,12 +194,6 @@ def spec_from_dict(data: Mapping[str, Any], source: str = "targets") -> Calibrat
     spec.start = {
         k: finite_positive(f"{source}: start.{k}", v, "a factor > 0") for k, v in start.items()
     }
-    method = data.get("ci_method", spec.ci_method)
-    if method not in CI_METHODS:
-        raise ValueError(
-            f"{source}: ci_method = {method!r} is not allowed: use one of {CI_METHODS}"
-        )
-    spec.ci_method = method
     for k, v in specimen_sizes(source, data.get("specimen", {})).items():
         setattr(spec, k, v)
     for test in ("ucs", "brazilian"):  # a protocol's keyword arguments, checked by name

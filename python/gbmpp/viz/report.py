@@ -50,9 +50,9 @@ def report_figure(res: Result) -> Figure:
     a.plot(el, sig, "b-", label="lateral ε_l")
     a.plot(ev, sig, "g-", label="volumetric ε_v")
     for key, colour, name in (
-        ("ci_lsr", "tab:orange", "σci (LSR)"),
-        ("ci_cvs", "tab:purple", "σci (CVS)"),
-        ("ci_crack_fraction", "tab:brown", "σci (1 % cracks)"),
+        ("ci_cvs_volumetric", "tab:purple", "σci (crack area strain)"),
+        ("ci_lsr_axisymmetric", "tab:orange", "σci (LSR, lab chord)"),
+        ("ci_crack_fraction", "tab:brown", "onset (1 % of cracks)"),
         ("cd_volumetric", "tab:red", "σcd (ε_a + ε_l)"),
         ("cd_axisymmetric", "tab:pink", "σcd (ε_a + 2ε_l)"),
         ("peak_stress", "k", "σc"),
@@ -60,6 +60,9 @@ def report_figure(res: Result) -> Figure:
         v = th.get(key)
         if v is not None and np.isfinite(v):
             a.axhline(v / 1e6, color=colour, lw=0.8, ls="--", label=f"{name} {v / 1e6:.0f} MPa")
+    lo, hi = th.get("elastic_low", np.nan), th.get("elastic_high", np.nan)
+    if np.isfinite(lo) and np.isfinite(hi):  # where E and ν come from
+        a.axhspan(lo / 1e6, hi / 1e6, color="0.9", zorder=0, label="elastic window")
     a.set_xlabel("strain [10⁻³]")
     a.set_ylabel("axial stress σ1 [MPa]")
     if "E" in th:

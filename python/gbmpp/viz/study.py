@@ -29,9 +29,8 @@ def study_figure(summary: Mapping[str, Any]) -> Figure:
     ax = fig.subplots(1, 3)
     for q, label, colour in (
         ("peak_stress_pa", "σc", "k"),
-        ("cd_volumetric_pa", "σcd (ε_a + ε_l)", "tab:red"),
-        ("cd_axisymmetric_pa", "σcd (ε_a + 2ε_l)", "tab:pink"),
-        ("ci_lsr_pa", "σci (LSR)", "tab:blue"),
+        ("crack_damage_pa", "σcd", "tab:red"),
+        ("crack_initiation_pa", "σci", "tab:blue"),
     ):
         y = np.array([c.get(q, math.nan) for c in cases]) / 1e6
         if not np.any(np.isfinite(y)):
