@@ -52,6 +52,25 @@ void add_smooth_joints(Simulation& s, const std::vector<Tag>& a, const std::vect
   s.add_smooth_joints(a, b, p, rmul, nrm, bonded);
 }
 
+/// One numpy column per parameter of `visit` (visit_bond_params or visit_joint_params), named as
+/// PFC names it, for every row of `rows`.
+template <class Params, class Visit>
+void add_param_columns(py::dict& d, const std::vector<Params>& rows, Visit visit) {
+  const auto n = static_cast<py::ssize_t>(rows.size());
+  std::vector<py::array_t<Real>> columns;
+  const Params probe;
+  visit(
+      [&](const char* name, const Real&) {
+        columns.emplace_back(n);
+        d[name] = columns.back();
+      },
+      probe);
+  for (py::ssize_t k = 0; k < n; ++k) {
+    std::size_t c = 0;
+    visit([&](const char*, const Real& v) { columns[c++].mutable_data()[k] = v; }, rows[k]);
+  }
+}
+
 py::dict bonds(const Simulation& s) {
   const gbm::BondTable& B = s.bonds();
   py::dict d;
@@ -64,6 +83,8 @@ py::dict bonds(const Simulation& s) {
   d["area"] = member_of(B.section, [](const gbm::BondSection& x) { return x.area; });
   d["radius"] = member_of(B.section, [](const gbm::BondSection& x) { return x.radius; });
   d["inertia"] = member_of(B.section, [](const gbm::BondSection& x) { return x.inertia; });
+  add_param_columns(d, B.params,
+                    [](auto&& f, const gbm::BondParams& p) { gbm::visit_bond_params(f, p); });
   return d;
 }
 
@@ -81,6 +102,8 @@ py::dict joints(const Simulation& s) {
   d["fs"] = member_of(J.vars, [](const gbm::JointVars& v) { return v.fs; });
   d["state"] = member_of(J.vars, [](const gbm::JointVars& v) { return v.state; });
   d["slip"] = copy_of(J.slip);
+  add_param_columns(d, J.params,
+                    [](auto&& f, const gbm::JointParams& p) { gbm::visit_joint_params(f, p); });
   return d;
 }
 

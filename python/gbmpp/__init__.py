@@ -24,7 +24,7 @@ from gbmpp.engine import (
 from gbmpp.genesis import Specimen, make_specimen
 from gbmpp.io import TestResult, load_specimen, save_specimen
 from gbmpp.protocols import Control, Interrupted, biaxial, brazilian, ucs
-from gbmpp.rocks import GrainSize, LinearContact, Mineral, Rock
+from gbmpp.rocks import GrainSize, LinearContact, LinkScatter, Mineral, Rock, Scatter
 
 __all__ = [
     "BondState",
@@ -35,9 +35,11 @@ __all__ = [
     "Interrupted",
     "JointState",
     "LinearContact",
+    "LinkScatter",
     "Mineral",
     "ParallelBond",
     "Rock",
+    "Scatter",
     "Simulation",
     "SimulationError",
     "SmoothJoint",

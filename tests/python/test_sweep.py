@@ -18,7 +18,7 @@ from gbmpp import make_specimen
 from gbmpp.analysis import THRESHOLD_STRESSES, analyse_compression
 from gbmpp.cli import main
 from gbmpp.genesis.cache import cached_packing
-from gbmpp.rocks import GrainSize
+from gbmpp.rocks import GrainSize, Scatter
 from gbmpp.studies.study import fit_line, load_sweep, sweep_from_dict
 from gbmpp.studies.sweep import Task, run_dask, run_local, run_task
 from gbmpp.studies.tables import HISTORY, read_histories
@@ -178,11 +178,30 @@ def test_fit_line_closed_form():
         # worker after the genesis
         ({"ucs": {"strain_rat": 2.0}}, r"\[ucs\]: unknown key\(s\) \['strain_rat'\]"),
         ({"cases": [{"name": "a", "spred": 0.1}]}, r"cases\[0\]: unknown key\(s\) \['spred'\]"),
+        (
+            {"cases": [{"name": "a", "scatter": {"strength": {"distribution": "weibull"}}}]},
+            r"cases\[0\].scatter.strength: a weibull scatter takes modulus",
+        ),
     ],
 )
 def test_bad_sweep_files(data, match):
     with pytest.raises(ValueError, match=match):
         sweep_from_dict(data, "s.toml")
+
+
+def test_scatter_cases_carry_their_scatter_and_labels():
+    law = {"distribution": "weibull", "modulus": 5.0}
+    spec = sweep_from_dict(
+        {"cases": [{"name": "plain"}, {"name": "weibull5", "scatter": {"strength": law}}]}
+    )
+    plain, scattered = (c.rock for c in spec.cases)
+    assert plain.joint_scatter.empty and all(m.scatter.empty for m in plain.minerals)
+    assert scattered.joint_scatter.strength == Scatter("weibull", modulus=5.0)
+    assert all(m.scatter.strength == Scatter("weibull", modulus=5.0) for m in scattered.minerals)
+    labels = spec.cases[1].labels
+    assert labels["strength_cv"] == pytest.approx(0.229, abs=5e-4) and labels["stiffness_cv"] == 0
+    # the task carries the scatter to the worker through the rock's dict
+    assert spec.tasks()[-1].rock["joint_scatter"] == {"strength": law}
 
 
 def test_cli_sweep_writes_the_table(tmp_path, capsys):

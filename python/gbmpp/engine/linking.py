@@ -3,6 +3,8 @@ their state as numpy columns, and the crack log their failures write."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 
 from gbmpp import _core
@@ -11,6 +13,36 @@ from gbmpp.engine.links import ParallelBond, SmoothJoint
 from gbmpp.engine.vocabulary import count_cracks
 from gbmpp.util.validate import float_array, tag_array
 
+# per-link factors a caller may give (property scatter: gbmpp.rocks.scatter): the link's tension
+# and cohesion strengths and both its stiffnesses are multiplied by them
+FACTOR_NAMES = ("tension", "cohesion", "stiffness")
+
+
+def link_factors(factors: Mapping[str, ArrayLike] | None, n: int) -> dict[str, np.ndarray]:
+    """(n,) factors per name of FACTOR_NAMES (ones where not given); each finite and > 0."""
+    out = {name: np.ones(n) for name in FACTOR_NAMES}
+    if factors is None:
+        return out
+    if not isinstance(factors, Mapping) or not set(factors) <= set(FACTOR_NAMES):
+        raise ValueError(
+            f"factors = {factors!r} is not allowed: give a mapping with keys from {FACTOR_NAMES}"
+        )
+    for name, value in factors.items():
+        f = float_array(f"factors[{name!r}]", value)
+        if f.shape != (n,):
+            raise ValueError(
+                f"factors[{name!r}] must have shape ({n},) (one per link), got {f.shape}"
+            )
+        bad = ~(np.isfinite(f) & (f > 0))
+        if np.any(bad):
+            k = int(np.flatnonzero(bad)[0])
+            raise ValueError(
+                f"factors[{name!r}][{k}] = {float(f[k])!r} is not allowed: every factor must "
+                "be finite and > 0"
+            )
+        out[name] = f
+    return out
+
 
 class LinkTables:
     """Bond and joint methods of gbmpp.engine.Simulation (a base class of it)."""
@@ -18,26 +50,31 @@ class LinkTables:
     _core: _core.Simulation
     radii: np.ndarray
 
-    def add_parallel_bonds(self, tags_a: ArrayLike, tags_b: ArrayLike, bond: ParallelBond) -> int:
-        """Install parallel bonds between the tag pairs; they start unloaded. Returns the count."""
+    def add_parallel_bonds(
+        self,
+        tags_a: ArrayLike,
+        tags_b: ArrayLike,
+        bond: ParallelBond,
+        factors: Mapping[str, ArrayLike] | None = None,
+    ) -> int:
+        """Install parallel bonds between the tag pairs; they start unloaded. ``factors``, if
+        given, maps ``tension``, ``cohesion`` and ``stiffness`` to (B,) per-bond multipliers of
+        pb_ten, pb_coh and of both pb_kn and pb_ks (property scatter). Returns the count."""
         a, b = tag_array("tags_a", tags_a), tag_array("tags_b", tags_b)
         if a.shape != b.shape or a.ndim != 1:
             raise ValueError(f"tags_a {a.shape} and tags_b {b.shape} must be 1-D and equally long")
         radii = self.radii
         r_a = radii[self._core.rows_of(a.tolist())]
         r_b = radii[self._core.rows_of(b.tolist())]
+        f = link_factors(factors, len(a))
         kn, ks = bond.stiffness(r_a, r_b)
         per_bond = [
             np.full(len(a), float(v))
-            for v in (
-                bond.pb_ten,
-                bond.pb_coh,
-                np.tan(np.radians(bond.pb_fa)),
-                bond.pb_rmul,
-                bond.pb_mcf,
-            )
+            for v in (np.tan(np.radians(bond.pb_fa)), bond.pb_rmul, bond.pb_mcf)
         ]
-        self._core.add_parallel_bonds(a, b, kn, ks, *per_bond)
+        ten, coh = bond.pb_ten * f["tension"], bond.pb_coh * f["cohesion"]
+        k = f["stiffness"]
+        self._core.add_parallel_bonds(a, b, kn * k, ks * k, ten, coh, *per_bond)
         return len(a)
 
     def add_smooth_joints(
@@ -47,13 +84,15 @@ class LinkTables:
         joint: SmoothJoint,
         normals: ArrayLike,
         bonded: ArrayLike | None = None,
+        factors: Mapping[str, ArrayLike] | None = None,
     ) -> int:
         """Install smooth joints between the tag pairs, with joint normals ``normals`` (J, 2) (or
         one (2,) normal for all): unit length not required, sign free (each is flipped to point
         from the first particle's side to the second's). Joints start unloaded; a joint pair
         never also gets a linear contact. ``bonded`` (J,) bools, if given, says per joint whether
-        it starts bonded (sj_state 3) or unbonded (0) in place of ``joint.bonded``. Returns the
-        count."""
+        it starts bonded (sj_state 3) or unbonded (0) in place of ``joint.bonded``. ``factors``, if
+        given, maps ``tension``, ``cohesion`` and ``stiffness`` to (J,) per-joint multipliers of
+        sj_ten, sj_coh and of both sj_kn and sj_ks (property scatter). Returns the count."""
         a, b = tag_array("tags_a", tags_a), tag_array("tags_b", tags_b)
         if a.shape != b.shape or a.ndim != 1:
             raise ValueError(f"tags_a {a.shape} and tags_b {b.shape} must be 1-D and equally long")
@@ -63,18 +102,21 @@ class LinkTables:
         if nrm.shape != (len(a), 2):
             raise ValueError(f"normals must have shape ({len(a)}, 2) or (2,), got {nrm.shape}")
         n = len(a)
+        f = link_factors(factors, n)
+
+        def column(v: float) -> np.ndarray:
+            return np.full(n, float(v))
+
+        k = f["stiffness"]
         per_joint = [
-            np.full(n, float(v))
-            for v in (
-                joint.sj_kn,
-                joint.sj_ks,
-                joint.sj_fric,
-                np.tan(np.radians(joint.sj_da)),
-                joint.sj_ten,
-                joint.sj_coh,
-                np.tan(np.radians(joint.sj_fa)),
-                joint.sj_rmul,
-            )
+            joint.sj_kn * k,
+            joint.sj_ks * k,
+            column(joint.sj_fric),
+            column(np.tan(np.radians(joint.sj_da))),
+            joint.sj_ten * f["tension"],
+            joint.sj_coh * f["cohesion"],
+            column(np.tan(np.radians(joint.sj_fa))),
+            column(joint.sj_rmul),
         ]
         if bonded is None:
             state = np.full(n, 1 if joint.bonded else 0, dtype=np.uint8)
@@ -92,7 +134,8 @@ class LinkTables:
     def joints(self) -> dict[str, np.ndarray]:
         """Copy of the joint table: tags, joint normal (nx, ny), area, closure un and dilation [m],
         forces fn (compression +) and fs along ẑ × n̂ [N], state (JointState: PFC's sj_state),
-        slip flag."""
+        slip flag, and each joint's parameters in PFC's names (sj_kn, sj_ks [Pa/m], sj_fric,
+        tan_sj_da, sj_ten, sj_coh [Pa], tan_sj_fa)."""
         return dict(self._core.joints())
 
     def bond_contacts(self, bond: ParallelBond, gap: float = 0.0) -> int:
@@ -116,7 +159,9 @@ class LinkTables:
 
     def bonds(self) -> dict[str, np.ndarray]:
         """Copy of the bond table: tags, forces (F̄n compression-positive), moment, state
-        (BondState: PFC's pb_state; failed bonds leave at the next rebuild)."""
+        (BondState: PFC's pb_state; failed bonds leave at the next rebuild), cross-section
+        (radius, area, inertia) and each bond's parameters in PFC's names (pb_kn, pb_ks [Pa/m],
+        pb_ten, pb_coh [Pa], tan_pb_fa, pb_mcf)."""
         return dict(self._core.bonds())
 
     def cracks(self) -> dict[str, np.ndarray]:

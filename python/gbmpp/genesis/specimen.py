@@ -221,15 +221,24 @@ def make_specimen(
     for k, m in enumerate(rock.minerals):
         sel = inside & (mineral[row[a]] == k)
         if np.any(sel):
-            n_bonds += sim.add_parallel_bonds(a[sel], b[sel], m.bond)
+            n = int(sel.sum())
+            factors = None if m.scatter.empty else m.scatter.factors(seed, "bond", k, n)
+            n_bonds += sim.add_parallel_bonds(a[sel], b[sel], m.bond, factors)
     across = ~inside
     normals, fallback = joint_normals(
         grains, ga[across], gb[across], pos[row[a[across]]], pos[row[b[across]]]
     )
     cracked = microcracked(seed, rock.microcrack_fraction, ga[across], gb[across])
+    scatter = rock.joint_scatter
+    n_across = int(across.sum())
     n_joints = (
         sim.add_smooth_joints(
-            a[across], b[across], rock.joint, normals, bonded=rock.joint.bonded & ~cracked
+            a[across],
+            b[across],
+            rock.joint,
+            normals,
+            bonded=rock.joint.bonded & ~cracked,
+            factors=None if scatter.empty else scatter.factors(seed, "joint", 0, n_across),
         )
         if np.any(across)
         else 0

@@ -1,4 +1,5 @@
-"""Grain-size heterogeneity of a mineral mixture (docs/theory.md, "Heterogeneity index").
+"""Heterogeneity of a rock: the grain-size index of a mineral mixture (docs/theory.md,
+"Heterogeneity index"), and property heterogeneity at one level (`with_scatter`).
 
 Notation: minerals i with area fractions φᵢ, mean grain sizes d̄ᵢ and standard deviations sᵢ
 (equivalent diameters, m). In 2D the number fraction of mineral i is pᵢ = (φᵢ/d̄ᵢ²)/Σⱼ(φⱼ/d̄ⱼ²).
@@ -19,6 +20,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from gbmpp.rocks.model import GrainSize, Rock
+from gbmpp.rocks.scatter import LinkScatter
 
 ArrayLike1D = Sequence[float] | np.ndarray  # (M,) one value per mineral
 
@@ -122,3 +124,12 @@ def grain_size_level(rock: Rock, contrast: float, spread: float, mean: float | N
         for m, mu in zip(rock.minerals, means, strict=True)
     )
     return dataclasses.replace(rock, minerals=minerals)
+
+
+def with_scatter(rock: Rock, scatter: LinkScatter) -> Rock:
+    """`rock` with the same property scatter on every mineral's bonds and on the grain-boundary
+    joints (the seed paper's property heterogeneity, at one level)."""
+    if not isinstance(scatter, LinkScatter):
+        raise ValueError(f"scatter = {scatter!r} is not allowed: give a gbmpp LinkScatter")
+    minerals = tuple(dataclasses.replace(m, scatter=scatter) for m in rock.minerals)
+    return dataclasses.replace(rock, minerals=minerals, joint_scatter=scatter)

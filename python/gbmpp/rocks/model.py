@@ -21,6 +21,7 @@ from typing import Any
 import tomli_w
 
 from gbmpp.engine import ParallelBond, SmoothJoint
+from gbmpp.rocks.scatter import LinkScatter
 from gbmpp.util.config import build_dataclass, check_table, dataclass_fields, read_toml
 from gbmpp.util.validate import finite_positive, number
 
@@ -92,6 +93,8 @@ class Mineral:
     density: float  # kg/m³
     bond: ParallelBond
     color: str = "#999999"
+    # per-bond scatter of this mineral's bond strengths and stiffnesses (none: all alike)
+    scatter: LinkScatter = field(default_factory=LinkScatter)
 
     def __post_init__(self) -> None:
         _name("mineral name", self.name)
@@ -104,6 +107,7 @@ class Mineral:
         _instance(f"grain_size of {self.name}", self.grain_size, GrainSize)
         finite_positive(f"density of {self.name}", self.density)
         _instance(f"bond of {self.name}", self.bond, ParallelBond)
+        _instance(f"scatter of {self.name}", self.scatter, LinkScatter)
         if not isinstance(self.color, str):  # written to TOML, read back as a string
             raise ValueError(
                 f"color of {self.name} = {self.color!r} is not allowed: give a "
@@ -143,6 +147,8 @@ class Rock:
     # fraction of grain boundaries (grain pairs sharing an edge) whose smooth joints start
     # unbonded (sj_state 0): pre-existing grain-boundary microcracks, closed and frictional
     microcrack_fraction: float = 0.0
+    # per-joint scatter of the grain-boundary joints' strengths and stiffnesses (none: all alike)
+    joint_scatter: LinkScatter = field(default_factory=LinkScatter)
 
     def __post_init__(self) -> None:
         _name("rock name", self.name)
@@ -155,6 +161,7 @@ class Rock:
             _instance(f"minerals[{k}]", m, Mineral)
         _instance("joint", self.joint, SmoothJoint)
         _instance("contact", self.contact, LinearContact)
+        _instance("joint_scatter", self.joint_scatter, LinkScatter)
         if not isinstance(self.notes, Mapping) or not all(
             isinstance(k, str) and isinstance(v, str) for k, v in self.notes.items()
         ):
@@ -220,29 +227,39 @@ class Rock:
         def strip(obj: Any) -> dict[str, Any]:
             return {k: v for k, v in dataclasses.asdict(obj).items() if v is not None}
 
-        return {
-            "name": self.name,
-            "radius_min": self.radius_min,
-            "radius_ratio": self.radius_ratio,
-            "porosity": self.porosity,
-            "isotropic_stress": self.isotropic_stress,
-            "microcrack_fraction": self.microcrack_fraction,
-            "contact": strip(self.contact),
-            "joint": strip(self.joint),
-            "minerals": [
-                {
-                    "name": m.name,
-                    "fraction": m.fraction,
-                    "d_min": m.grain_size.d_min,
-                    "d_max": m.grain_size.d_max,
-                    "density": m.density,
-                    "color": m.color,
-                    "bond": strip(m.bond),
-                }
-                for m in self.minerals
-            ],
-            "notes": dict(self.notes),
-        }
+        def scatter(value: LinkScatter) -> dict[str, Any]:
+            # written only where there is one: a rock without scatter keeps the dict (and so the
+            # cache keys and specimen files) of the versions before scatter existed
+            return {} if value.empty else {"scatter": value.to_dict()}
+
+        minerals = [
+            {
+                "name": m.name,
+                "fraction": m.fraction,
+                "d_min": m.grain_size.d_min,
+                "d_max": m.grain_size.d_max,
+                "density": m.density,
+                "color": m.color,
+                "bond": strip(m.bond),
+            }
+            | scatter(m.scatter)
+            for m in self.minerals
+        ]
+        joint_scatter = scatter(self.joint_scatter)
+        return (
+            {
+                "name": self.name,
+                "radius_min": self.radius_min,
+                "radius_ratio": self.radius_ratio,
+                "porosity": self.porosity,
+                "isotropic_stress": self.isotropic_stress,
+                "microcrack_fraction": self.microcrack_fraction,
+                "contact": strip(self.contact),
+                "joint": strip(self.joint),
+            }
+            | ({"joint_scatter": joint_scatter["scatter"]} if joint_scatter else {})
+            | {"minerals": minerals, "notes": dict(self.notes)}
+        )
 
     def save(self, path: str | Path) -> None:
         Path(path).write_text(tomli_w.dumps(self.to_dict()), encoding="utf-8")  # TOML is UTF-8
@@ -264,6 +281,7 @@ def _rock_from_dict(data: Mapping[str, Any], source: str) -> Rock:
             "microcrack_fraction",
             "contact",
             "joint",
+            "joint_scatter",
             "minerals",
             "notes",
         ],
@@ -280,6 +298,10 @@ def _rock_from_dict(data: Mapping[str, Any], source: str) -> Rock:
         check_table(top.pop("joint"), dataclass_fields(SmoothJoint), f"{source} [joint]"),
         f"{source} [joint]",
     )
+    if "joint_scatter" in top:
+        top["joint_scatter"] = LinkScatter.from_dict(
+            top["joint_scatter"], f"{source} [joint_scatter]"
+        )
     raw = top.pop("minerals")
     if not isinstance(raw, list):
         raise ValueError(f"{source}: minerals must be an array of tables ([[minerals]])")
@@ -288,7 +310,7 @@ def _rock_from_dict(data: Mapping[str, Any], source: str) -> Rock:
         where = f"{source} minerals[{k}]"
         m = check_table(
             entry,
-            ["name", "fraction", "d_min", "d_max", "density", "color", "bond"],
+            ["name", "fraction", "d_min", "d_max", "density", "color", "bond", "scatter"],
             where,
             ["name", "fraction", "d_min", "d_max", "density", "bond"],
         )
@@ -297,6 +319,8 @@ def _rock_from_dict(data: Mapping[str, Any], source: str) -> Rock:
             check_table(m.pop("bond"), dataclass_fields(ParallelBond), f"{where}.bond"),
             f"{where}.bond",
         )
+        if "scatter" in m:
+            m["scatter"] = LinkScatter.from_dict(m["scatter"], f"{where}.scatter")
         size = build_dataclass(GrainSize, {"d_min": m.pop("d_min"), "d_max": m.pop("d_max")}, where)
         minerals.append(build_dataclass(Mineral, m | {"grain_size": size, "bond": bond}, where))
     return build_dataclass(

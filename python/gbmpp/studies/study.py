@@ -17,6 +17,9 @@ the seeds and straight-line fits of each quantity against the realised H.
     contrast = 0.0            # between-mineral contrast of the means (0: all equal)
     spread = 0.3              # relative half-width of each mineral's sizes
     mean = 2.2e-3             # optional: the mixture's d̄ to hold, m (default the base rock's)
+    [cases.scatter.strength]  # optional: property scatter on every bond and joint
+    distribution = "weibull"  # or "normal" with cv = sd/mean
+    modulus = 5.0
 """
 
 from __future__ import annotations
@@ -33,7 +36,8 @@ from gbmpp import rocks
 from gbmpp.analysis import THRESHOLD_STRESSES
 from gbmpp.protocols.registry import protocol_arguments
 from gbmpp.rocks import Rock
-from gbmpp.rocks.heterogeneity import design_heterogeneity, grain_size_level
+from gbmpp.rocks.heterogeneity import design_heterogeneity, grain_size_level, with_scatter
+from gbmpp.rocks.scatter import LinkScatter
 from gbmpp.studies.sweep import TESTS, Task
 from gbmpp.studies.tables import group_stats
 from gbmpp.util.config import check_table, read_toml, seed_list, specimen_sizes
@@ -107,7 +111,7 @@ class SweepSpec:
 
 def _level(source: str, k: int, entry: Any, base: Rock) -> Case:
     where = f"{source} cases[{k}]"
-    entry = check_table(entry, ["name", "contrast", "spread", "mean"], where)
+    entry = check_table(entry, ["name", "contrast", "spread", "mean", "scatter"], where)
     name = entry.get("name", f"case{k}")
     if not (isinstance(name, str) and name and "/" not in name):
         raise ValueError(f"{where}: name = {name!r} is not allowed: a non-empty string without /")
@@ -126,6 +130,12 @@ def _level(source: str, k: int, entry: Any, base: Rock) -> Case:
         labels = {"contrast": c, "spread": h}
         if mean is not None:
             labels["mean_design_m"] = mean
+    if "scatter" in entry:
+        scatter = LinkScatter.from_dict(entry["scatter"], f"{where}.scatter")
+        rock = with_scatter(rock, scatter)
+        for quantity in ("strength", "stiffness"):
+            law = getattr(scatter, quantity)
+            labels[f"{quantity}_cv"] = 0.0 if law is None else law.mean_cv
     labels["H_design"] = design_heterogeneity(rock)["H"]
     return Case(name, rock, labels)
 
