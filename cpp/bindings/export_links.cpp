@@ -1,5 +1,5 @@
-// Links and contacts: installing parallel bonds and smooth joints, their tables, the contact
-// table and the crack log, as numpy columns.
+// Links and contacts: installing parallel bonds, smooth joints and flat joints, their tables, the
+// contact table and the crack log, as numpy columns.
 #include <pybind11/stl.h>
 
 #include "bind_util.hpp"
@@ -69,6 +69,55 @@ void add_param_columns(py::dict& d, const std::vector<Params>& rows, Visit visit
     std::size_t c = 0;
     visit([&](const char*, const Real& v) { columns[c++].mutable_data()[k] = v; }, rows[k]);
   }
+}
+
+void add_flat_joints(Simulation& s, const std::vector<Tag>& a, const std::vector<Tag>& b,
+                     const Column& kn, const Column& ks, const Column& ten, const Column& coh,
+                     const Column& tan_fa, const Column& fric,
+                     const std::vector<std::int32_t>& n_elements, const Column& rmul,
+                     const Column& gap0, const std::vector<std::uint8_t>& bonded) {
+  const std::size_t n = a.size();
+  require_lengths(n, {&kn, &ks, &ten, &coh, &tan_fa, &fric, &rmul, &gap0}, "flat joint");
+  std::vector<gbm::FlatJointParams> p(n);
+  for (std::size_t k = 0; k < n; ++k) p[k] = {kn[k], ks[k], ten[k], coh[k], tan_fa[k], fric[k]};
+  s.add_flat_joints(a, b, p, n_elements, rmul, gap0, bonded);
+}
+
+/// The flat-joint table: per joint, and per element as (F, kMaxFlatElements) arrays (slots past
+/// a joint's n_elements hold zeros and state 0).
+py::dict flat_joints(const Simulation& s) {
+  const gbm::FlatJointTable& F = s.flat_joints();
+  const auto nf = static_cast<py::ssize_t>(F.size());
+  constexpr py::ssize_t ne = gbm::kMaxFlatElements;
+  py::dict d;
+  d["tag_a"] = copy_of(F.tag_a);
+  d["tag_b"] = copy_of(F.tag_b);
+  d["fn"] = copy_of(F.fn);
+  d["fs"] = copy_of(F.fs);
+  d["moment"] = copy_of(F.moment);
+  d["n_elements"] = member_of(F.geometry, [](const gbm::FlatJointGeometry& g) { return g.n; });
+  d["radius"] = member_of(F.geometry, [](const gbm::FlatJointGeometry& g) { return g.radius; });
+  d["gap0"] = member_of(F.geometry, [](const gbm::FlatJointGeometry& g) { return g.gap0; });
+  d["gap"] = member_of(F.vars, [](const gbm::FlatJointVars& v) { return v.gap; });
+  d["rotation"] = member_of(F.vars, [](const gbm::FlatJointVars& v) { return v.rotation; });
+  py::array_t<Real> efn({nf, ne}), efs({nf, ne});
+  py::array_t<std::uint8_t> est({nf, ne});
+  auto wn = efn.mutable_unchecked<2>();
+  auto ws = efs.mutable_unchecked<2>();
+  auto wt = est.mutable_unchecked<2>();
+  for (py::ssize_t q = 0; q < nf; ++q)
+    for (py::ssize_t e = 0; e < ne; ++e) {
+      wn(q, e) = F.vars[q].fn[e];
+      ws(q, e) = F.vars[q].fs[e];
+      wt(q, e) = F.vars[q].state[e];
+    }
+  d["element_fn"] = efn;
+  d["element_fs"] = efs;
+  d["element_state"] = est;
+  add_param_columns(d, F.params, [](auto&& f, const gbm::FlatJointParams& p) {
+    gbm::visit_flat_joint_params(f, p);
+  });
+  return d;
 }
 
 py::dict bonds(const Simulation& s) {
@@ -155,6 +204,11 @@ void export_links(SimulationClass& c) {
         py::arg("sj_kn"), py::arg("sj_ks"), py::arg("sj_fric"), py::arg("tan_sj_da"),
         py::arg("sj_ten"), py::arg("sj_coh"), py::arg("tan_sj_fa"), py::arg("sj_rmul"),
         py::arg("normals"), py::arg("bonded"));
+  c.def("add_flat_joints", &add_flat_joints, py::arg("tags_a"), py::arg("tags_b"), py::arg("fj_kn"),
+        py::arg("fj_ks"), py::arg("fj_ten"), py::arg("fj_coh"), py::arg("tan_fj_fa"),
+        py::arg("fj_fric"), py::arg("fj_nr"), py::arg("fj_rmul"), py::arg("fj_gap0"),
+        py::arg("bonded"));
+  c.def("flat_joints", &flat_joints);
   c.def("pairs_within_gap", [](const Simulation& s, double gap) {
     std::vector<Tag> a, b;
     s.pairs_within_gap(gap, a, b);

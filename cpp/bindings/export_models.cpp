@@ -3,6 +3,7 @@
 #include <pybind11/native_enum.h>
 
 #include "bind_util.hpp"
+#include "gbm/models/flat_joint.hpp"
 #include "gbm/models/linear.hpp"
 
 namespace gbm_py {
@@ -26,6 +27,7 @@ void export_enums(py::module_& m) {
                                     "The link that failed (the crack log's family column).")
       .value("parallel_bond", gbm::kParallelBond, "a parallel bond, inside a grain")
       .value("smooth_joint", gbm::kSmoothJoint, "a smooth joint, on a grain boundary")
+      .value("flat_joint", gbm::kFlatJoint, "one element of a flat joint")
       .finalize();
   py::native_enum<gbm::CrackMode>(m, "CrackMode", "enum.IntEnum",
                                   "How it failed (the crack log's mode column).")
@@ -44,6 +46,14 @@ void export_enums(py::module_& m) {
       .value("broke_tension", gbm::kJointBrokeTension)
       .value("broke_shear", gbm::kJointBrokeShear)
       .value("bonded", gbm::kJointBonded)
+      .finalize();
+  py::native_enum<gbm::FlatElementState>(
+      m, "FlatElementState", "enum.IntEnum",
+      "PFC's fj_state: one flat-joint element's state (the element_state column).")
+      .value("unbonded", gbm::kFlatUnbonded)
+      .value("broke_tension", gbm::kFlatBrokeTension)
+      .value("broke_shear", gbm::kFlatBrokeShear)
+      .value("bonded", gbm::kFlatBonded)
       .finalize();
 }
 

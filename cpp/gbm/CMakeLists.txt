@@ -8,6 +8,7 @@ add_library(gbm_core STATIC
   forces/linear_contacts.cpp
   forces/parallel_bonds.cpp
   forces/smooth_joints.cpp
+  forces/flat_joints.cpp
   forces/gather.cpp
   forces/walls.cpp
   lists/rebuild.cpp

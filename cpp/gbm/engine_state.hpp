@@ -12,6 +12,7 @@
 #include "gbm/core/cracks.hpp"
 #include "gbm/core/energy.hpp"
 #include "gbm/core/state.hpp"
+#include "gbm/flat_joints/flat_joint_table.hpp"
 #include "gbm/integrate/timestep.hpp"
 #include "gbm/joints/joint_table.hpp"
 #include "gbm/walls/wall.hpp"
@@ -31,7 +32,7 @@ struct Clock {
   Real max_timestep_ratio = 0.0;          ///< largest fixed Δt / limit seen
   Real strain_pending = 0.0;              ///< J, contact strain energy of the last forces
   Real strain_bond_pending = 0.0;         ///< J, bond strain energy of the last forces
-  Real strain_joint_pending = 0.0;        ///< J, joint strain energy of the last forces
+  Real strain_joint_pending = 0.0;        ///< J, smooth- and flat-joint strain energy
   bool lists_valid = false;               ///< the neighbour lists match the particles
   bool forces_valid = false;              ///< the forces match the state
 };
@@ -63,6 +64,7 @@ struct State {
   WallContactTable wall_contacts;
   BondTable bonds;
   JointTable joints;
+  FlatJointTable flat_joints;
   std::vector<CrackEvent> cracks;
   Energy energy;
   Clock clock;
@@ -81,6 +83,7 @@ struct Workspace {
   ChunkSums sum_a, sum_b, sum_c, sum_d;                 ///< contact and integration sums
   ChunkSums bond_strain, bond_lost;                     ///< bond loop sums
   ChunkSums joint_strain, joint_slip, joint_lost;       ///< joint loop sums
+  ChunkSums flat_strain, flat_slip, flat_lost;          ///< flat-joint loop sums
 };
 
 }  // namespace gbm

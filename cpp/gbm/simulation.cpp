@@ -198,6 +198,15 @@ void Simulation::add_smooth_joints(const std::vector<Tag>& a, const std::vector<
   invalidate_lists();
 }
 
+void Simulation::add_flat_joints(const std::vector<Tag>& a, const std::vector<Tag>& b,
+                                 const std::vector<FlatJointParams>& params,
+                                 const std::vector<std::int32_t>& n_elements,
+                                 const std::vector<Real>& rmul, const std::vector<Real>& gap0,
+                                 const std::vector<std::uint8_t>& bonded) {
+  install_flat_joints(model, state, a, b, params, n_elements, rmul, gap0, bonded);
+  invalidate_lists();
+}
+
 void Simulation::pairs_within_gap(Real gap, std::vector<Tag>& a, std::vector<Tag>& b) const {
   gbm::pairs_within_gap(state, gap, a, b);
 }
@@ -241,6 +250,7 @@ Real Simulation::force_ratio() const {
   add(state.contacts.fx, state.contacts.fy);
   add(state.bonds.fx, state.bonds.fy);
   add(state.joints.fx, state.joints.fy);
+  add(state.flat_joints.fx, state.flat_joints.fy);
   add(state.wall_contacts.fx, state.wall_contacts.fy);
   if (n_free == 0 || n_load == 0) return 0.0;
   return (unbalanced / n_free) / (load / n_load);

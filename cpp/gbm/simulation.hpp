@@ -81,6 +81,10 @@ class Simulation {
   void add_smooth_joints(const std::vector<Tag>& a, const std::vector<Tag>& b,
                          const std::vector<JointParams>& params, const std::vector<Real>& rmul,
                          const std::vector<Vec2>& normal, const std::vector<std::uint8_t>& bonded);
+  void add_flat_joints(const std::vector<Tag>& a, const std::vector<Tag>& b,
+                       const std::vector<FlatJointParams>& params,
+                       const std::vector<std::int32_t>& n_elements, const std::vector<Real>& rmul,
+                       const std::vector<Real>& gap0, const std::vector<std::uint8_t>& bonded);
   void pairs_within_gap(Real gap, std::vector<Tag>& a, std::vector<Tag>& b) const;
 
   /// Checkpoint (gbm/io/checkpoint.hpp): every array and counter the next step depends on, as
@@ -112,6 +116,7 @@ class Simulation {
   const WallContactTable& wall_contacts() const { return state.wall_contacts; }
   const BondTable& bonds() const { return state.bonds; }
   const JointTable& joints() const { return state.joints; }
+  const FlatJointTable& flat_joints() const { return state.flat_joints; }
   const std::vector<CrackEvent>& cracks() const { return state.cracks; }
   const Energy& energy() const { return state.energy; }
   std::int64_t step() const { return state.clock.step; }

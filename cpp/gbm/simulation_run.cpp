@@ -59,30 +59,36 @@ void Simulation::compute_forces(Real dt) {
   const FamilyTotals contacts = linear_contact_forces(model, state, work_, dt, threads_);
   const FamilyTotals bonds = parallel_bond_forces(model, state, work_, dt, threads_);
   const FamilyTotals joints = smooth_joint_forces(model, state, work_, dt, threads_);
-  // each particle sums its contacts, then its bonds, then its joints, in ascending order
+  const FamilyTotals flats = flat_joint_forces(model, state, work_, dt, threads_);
+  // each particle sums its contacts, bonds, joints, then flat joints, in ascending order
   const ContactTable& C = state.contacts;
   const BondTable& B = state.bonds;
   const JointTable& J = state.joints;
+  const FlatJointTable& F = state.flat_joints;
   const GatherSources sources = {GatherSource{C.adj_start.data(), C.adj.data(), C.fx.data(),
                                               C.fy.data(), C.mi.data(), C.mj.data()},
                                  GatherSource{B.adj_start.data(), B.adj.data(), B.fx.data(),
                                               B.fy.data(), B.mi.data(), B.mj.data()},
                                  GatherSource{J.adj_start.data(), J.adj.data(), J.fx.data(),
-                                              J.fy.data(), J.mi.data(), J.mj.data()}};
+                                              J.fy.data(), J.mi.data(), J.mj.data()},
+                                 GatherSource{F.adj_start.data(), F.adj.data(), F.fx.data(),
+                                              F.fy.data(), F.mi.data(), F.mj.data()}};
   Index bad = gather_forces(model, state.particles, sources, threads_);
   const FamilyTotals walls = wall_forces(model, state, dt);
 
   Clock& clock = state.clock;
   if (model.track_energy) {
     clock.strain_pending = contacts.strain + walls.strain;
-    state.energy.dissipated_friction += contacts.dissipated + walls.dissipated + joints.dissipated;
+    state.energy.dissipated_friction +=
+        contacts.dissipated + walls.dissipated + joints.dissipated + flats.dissipated;
     clock.strain_bond_pending = bonds.strain;
-    clock.strain_joint_pending = joints.strain;
+    clock.strain_joint_pending = joints.strain + flats.strain;
   }
   // always: a failure is rare and never repeated
-  state.energy.dissipated_bond += bonds.released + joints.released;
+  state.energy.dissipated_bond += bonds.released + joints.released + flats.released;
   if (bonds.failed > 0) log_bond_cracks(state);
   if (joints.failed > 0) log_joint_cracks(state);
+  if (flats.failed > 0) log_flat_joint_cracks(state);
 
   // a non-finite force stops the run before it can reach the positions (walls add to the
   // resultant after the gather: their few particles are checked here)

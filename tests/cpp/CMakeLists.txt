@@ -8,6 +8,7 @@ add_executable(gbm_tests
   test_parallel_bond.cpp
   test_bonded_dynamics.cpp
   test_smooth_joint.cpp
+  test_flat_joint.cpp
   test_io.cpp
   test_checkpoint.cpp
   test_no_allocation.cpp

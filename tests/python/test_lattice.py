@@ -42,7 +42,7 @@ def lame_from_interior(sim, x0: np.ndarray, d: float) -> tuple[float, float]:
     grad = coef[:2].T  # ∂u_i/∂x_j
     eps = 0.5 * (grad + grad.T)
 
-    links = sim.bonds() if len(sim.bonds()["fn"]) else sim.joints()
+    links = next(t for t in (sim.bonds(), sim.joints(), sim.flat_joints()) if len(t["fn"]))
     a, b = links["tag_a"], links["tag_b"]  # tags are rows here: nothing was removed
     weight = (inner[a].astype(float) + inner[b]) / 2
     arm = x[b] - x[a]
@@ -76,6 +76,8 @@ def strained_lattice(kind: str, ks_over_kn: float):
         sim.add_parallel_bonds(
             a, b, gbmpp.ParallelBond(pb_kn=KN, pb_ks=ks, pb_ten=1e12, pb_coh=1e12)
         )
+    elif kind == "flat":  # two-element flat joints: the same springs and the bond's bending
+        sim.add_flat_joints(a, b, gbmpp.FlatJoint(fj_kn=KN, fj_ks=ks, fj_ten=1e12, fj_coh=1e12))
     else:  # smooth joints whose normals are the centre lines: the same springs, no moment
         normals = x0[b] - x0[a]
         sim.add_smooth_joints(
@@ -98,7 +100,7 @@ def strained_lattice(kind: str, ks_over_kn: float):
     return sim, x0, d
 
 
-@pytest.mark.parametrize("kind", ["bond", "joint"])
+@pytest.mark.parametrize("kind", ["bond", "joint", "flat"])
 @pytest.mark.parametrize("ks_over_kn", [0.1, 0.4, 1.0])
 def test_hexagonal_lattice_elastic_constants(kind, ks_over_kn):
     sim, x0, d = strained_lattice(kind, ks_over_kn)

@@ -1,4 +1,4 @@
-// Crack events: one per bond or joint failure.
+// Crack events: one per bond or smooth-joint failure, one per flat-joint element that breaks.
 #pragma once
 
 #include <cstdint>
@@ -7,9 +7,10 @@
 
 namespace gbm {
 
-/// Which kind of link failed: a parallel bond (inside a grain) or a smooth joint (a grain
-/// boundary). The values are the `family` column of the crack log.
-enum CrackFamily : std::uint8_t { kParallelBond = 0, kSmoothJoint = 1 };
+/// Which kind of link failed: a parallel bond (inside a grain), a smooth joint (a grain
+/// boundary) or one element of a flat joint (either, as the rock file chooses). The values are the
+/// `family` column of the crack log.
+enum CrackFamily : std::uint8_t { kParallelBond = 0, kSmoothJoint = 1, kFlatJoint = 2 };
 /// How it failed (the `mode` column): tension or shear, as PFC's pb_state and sj_state 1 and 2.
 enum CrackMode : std::uint8_t { kTension = 1, kShear = 2 };
 

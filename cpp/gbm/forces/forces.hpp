@@ -1,6 +1,6 @@
 // The force phase of a step, one pass per family, each in its own file: linear contacts,
-// parallel bonds, smooth joints, then the gather of every particle's resultant and the walls.
-// Each pass writes its links' forces into their own slots (thread-safe, deterministic); the
+// parallel bonds, smooth joints, flat joints, then the gather of every particle's resultant and the
+// walls. Each pass writes its links' forces into their own slots (thread-safe, deterministic); the
 // gather sums them per particle in a fixed order.
 #pragma once
 
@@ -37,6 +37,12 @@ FamilyTotals smooth_joint_forces(const Model& model, State& state, Workspace& wo
 /// The crack events of the joints whose bond failed in the last pass.
 void log_joint_cracks(State& state);
 
+/// Family 4 (flat joints, forces/flat_joints.cpp).
+FamilyTotals flat_joint_forces(const Model& model, State& state, Workspace& work, Real dt,
+                               int threads);
+/// The crack events of the flat-joint elements that broke in the last pass (one per element).
+void log_flat_joint_cracks(State& state);
+
 /// Where the gather finds one family's link forces: the CSR adjacency of its pair table
 /// (start (N + 1), adj (2P) entries 2p + side) and its per-link force on j and moments on i, j.
 struct GatherSource {
@@ -45,9 +51,10 @@ struct GatherSource {
   const Real *fx, *fy, *mi, *mj;
 };
 
-/// The families the gather sums, in this order: linear contacts, parallel bonds, smooth joints
+/// The families the gather sums, in this order: linear contacts, parallel bonds, smooth joints,
+/// flat joints
 /// (a new family adds its source here, in Simulation::compute_forces and in gather.cpp).
-constexpr int kGatherSources = 3;
+constexpr int kGatherSources = 4;
 using GatherSources = std::array<GatherSource, kGatherSources>;
 
 /// Every particle's resultant force and moment (gravity, then each source in order, links in

@@ -16,8 +16,8 @@ Index gather_forces(const Model& model, ParticleState& P, const GatherSources& s
   // one explicit call per source, each on a copy: a loop over the sources, reading their fields
   // through the array, made the bonded step measurably slower (bench/RESULTS.md, "The step as
   // phases")
-  static_assert(kGatherSources == 3, "a new family adds its add() call below");
-  const GatherSource s0 = sources[0], s1 = sources[1], s2 = sources[2];
+  static_assert(kGatherSources == 4, "a new family adds its add() call below");
+  const GatherSource s0 = sources[0], s1 = sources[1], s2 = sources[2], s3 = sources[3];
   Index bad = -1;  // a particle with a non-finite resultant (the largest row, any will do)
 #pragma omp parallel for schedule(static) num_threads(threads) if (n > 4096) reduction(max : bad)
   for (Index k = 0; k < n; ++k) {
@@ -39,6 +39,7 @@ Index gather_forces(const Model& model, ParticleState& P, const GatherSources& s
     add(s0);  // linear contacts
     add(s1);  // parallel bonds
     add(s2);  // smooth joints
+    add(s3);  // flat joints
     pf[2 * k] = sx;
     pf[2 * k + 1] = sy;
     pm[k] = sm;

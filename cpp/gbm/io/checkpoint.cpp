@@ -51,6 +51,7 @@ void save_tables(Writer& w, const State& s) {
   };
   visit_bond_columns(linked("bonds/"), s.bonds);
   visit_joint_columns(linked("joints/"), s.joints);
+  visit_flat_joint_columns(linked("flat_joints/"), s.flat_joints);
 }
 
 /// The particles of a checkpoint, read into `p` (fresh, no views) and checked for consistency.
@@ -109,6 +110,20 @@ void read_tables(const Reader& r, State& s, long n, bool lists_valid) {
       s.wall_contacts);
   visit_bond_columns(linked("bonds/", static_cast<long>(r.rows("bonds/tag_a"))), s.bonds);
   visit_joint_columns(linked("joints/", static_cast<long>(r.rows("joints/tag_a"))), s.joints);
+  // a checkpoint written before flat joints existed holds none
+  if (r.has("flat_joints/tag_a")) {
+    visit_flat_joint_columns(linked("flat_joints/", static_cast<long>(r.rows("flat_joints/tag_a"))),
+                             s.flat_joints);
+    r.require_range("flat_joints/i", s.flat_joints.i, 0, row_hi);
+    r.require_range("flat_joints/j", s.flat_joints.j, 0, row_hi);
+    for (std::size_t q = 0; q < s.flat_joints.geometry.size(); ++q) {
+      const std::int32_t n_el = s.flat_joints.geometry[q].n;
+      if (n_el < 1 || n_el > kMaxFlatElements)
+        fail_input("checkpoint flat joint ", q, " has ", n_el, " elements: the file is damaged");
+    }
+    s.flat_joints.sorted_keys = s.flat_joints.key;
+    std::sort(s.flat_joints.sorted_keys.begin(), s.flat_joints.sorted_keys.end());
+  }
   r.require_range("contacts/i", s.contacts.i, 0, row_hi);
   r.require_range("contacts/j", s.contacts.j, 0, row_hi);
   r.require_range("wall_contacts/particle", s.wall_contacts.particle, 0, row_hi);
@@ -140,6 +155,8 @@ void rebuild_adjacency(State& s) {
   build_adjacency(n, s.contacts.i, s.contacts.j, s.contacts.adj_start, s.contacts.adj, cursor);
   build_adjacency(n, s.bonds.i, s.bonds.j, s.bonds.adj_start, s.bonds.adj, cursor);
   build_adjacency(n, s.joints.i, s.joints.j, s.joints.adj_start, s.joints.adj, cursor);
+  build_adjacency(n, s.flat_joints.i, s.flat_joints.j, s.flat_joints.adj_start, s.flat_joints.adj,
+                  cursor);
 }
 
 }  // namespace
@@ -199,6 +216,7 @@ void load_state(const FileContents& in, const std::string& prefix, Model& model,
   state.wall_contacts = std::move(s.wall_contacts);
   state.bonds = std::move(s.bonds);
   state.joints = std::move(s.joints);
+  state.flat_joints = std::move(s.flat_joints);
   state.cracks = std::move(s.cracks);
   state.energy = s.energy;
   state.clock = s.clock;

@@ -146,6 +146,12 @@ void visit_members(F&& f, S& s) {
     visit_joint_params(f, s);
   else if constexpr (std::is_same_v<T, JointVars>)
     visit_joint_vars(f, s);
+  else if constexpr (std::is_same_v<T, FlatJointParams>)
+    visit_flat_joint_params(f, s);
+  else if constexpr (std::is_same_v<T, FlatJointGeometry>)
+    visit_flat_joint_geometry(f, s);
+  else if constexpr (std::is_same_v<T, FlatJointVars>)
+    visit_flat_joint_vars(f, s);
   else if constexpr (std::is_same_v<T, Wall>)
     visit_wall_fields(f, s);
   else if constexpr (std::is_same_v<T, CrackEvent>)

@@ -29,6 +29,17 @@ void require_positive_at(const char* name, std::size_t k, Real v) {
     fail_input(name, "[", k, "] = ", v, " is not allowed: it must be finite and > 0");
 }
 
+/// No pair a[k], b[k] has a flat joint already (it would get `what` besides).
+void require_no_flat_joint(const State& state, const std::vector<Tag>& a, const std::vector<Tag>& b,
+                           const char* what) {
+  const std::vector<std::uint64_t>& flat = state.flat_joints.sorted_keys;
+  if (flat.empty()) return;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (std::binary_search(flat.begin(), flat.end(), pair_key(a[k], b[k])))
+      fail_input("particle tags ", a[k], " and ", b[k], " have a flat joint and would get ", what,
+                 " too: one link per pair is allowed");
+}
+
 /// Every argument of install_smooth_joints, and no pair twice or also bonded.
 void check_joints(const State& state, const std::vector<Tag>& a, const std::vector<Tag>& b,
                   const std::vector<JointParams>& params, const std::vector<Real>& rmul,
@@ -83,6 +94,7 @@ void check_joints(const State& state, const std::vector<Tag>& a, const std::vect
                  " have a parallel bond and would get a smooth joint too: a pair is either "
                  "inside a grain (bond) or across a grain boundary (joint)");
   }
+  require_no_flat_joint(state, a, b, "a smooth joint");
 }
 
 }  // namespace
@@ -126,6 +138,7 @@ void install_parallel_bonds(const Model& model, State& state, const std::vector<
       fail_input("particle tags ", a[k], " and ", b[k],
                  " have a smooth joint and would get a parallel bond too: a pair is either "
                  "inside a grain (bond) or across a grain boundary (joint)");
+  require_no_flat_joint(state, a, b, "a parallel bond");
   for (std::size_t k = 0; k < nb; ++k) {
     const Index ia = particles.index_of(a[k]), ib = particles.index_of(b[k]);
     bonds.tag_a.push_back(a[k]);
@@ -150,8 +163,9 @@ void pairs_within_gap(const State& state, Real gap, std::vector<Tag>& a, std::ve
   std::vector<Index> first, second;
   CellGrid grid;
   build_pairs(particles.pos, particles.radius, gap, grid, first, second);
-  // pairs already linked (an intact bond or a joint) are not candidates
+  // pairs already linked (an intact bond, a joint or a flat joint) are not candidates
   std::vector<std::uint64_t> linked = joints.sorted_keys;
+  linked.insert(linked.end(), state.flat_joints.key.begin(), state.flat_joints.key.end());
   for (Index q = 0; q < bonds.size(); ++q)
     if (bonds.state[q] == kBonded) linked.push_back(pair_key(bonds.tag_a[q], bonds.tag_b[q]));
   std::sort(linked.begin(), linked.end());
@@ -199,6 +213,86 @@ void install_smooth_joints(const Model& model, State& state, const std::vector<T
   }
   J.sorted_keys = J.key;
   std::sort(J.sorted_keys.begin(), J.sorted_keys.end());
+}
+
+void install_flat_joints(const Model& /*model*/, State& state, const std::vector<Tag>& a,
+                         const std::vector<Tag>& b, const std::vector<FlatJointParams>& params,
+                         const std::vector<std::int32_t>& n_elements, const std::vector<Real>& rmul,
+                         const std::vector<Real>& gap0, const std::vector<std::uint8_t>& bonded) {
+  const ParticleState& particles = state.particles;
+  FlatJointTable& F = state.flat_joints;
+  const std::size_t nf = a.size();
+  if (b.size() != nf || params.size() != nf || n_elements.size() != nf || rmul.size() != nf ||
+      gap0.size() != nf || bonded.size() != nf)
+    fail_input("flat-joint arrays must have the same length: tags_a ", a.size(), ", tags_b ",
+               b.size(), ", parameters ", params.size(), ", fj_nr ", n_elements.size(),
+               ", fj_rmul ", rmul.size(), ", fj_gap0 ", gap0.size(), ", bonded ", bonded.size());
+  std::vector<std::uint64_t> keys;
+  keys.reserve(nf + F.key.size());
+  for (std::size_t k = 0; k < nf; ++k) {
+    require_link(particles, a[k], b[k], k, "flat joint");
+    const FlatJointParams& p = params[k];
+    require_non_negative_at("fj_kn", k, p.kn);
+    require_non_negative_at("fj_ks", k, p.ks);
+    require_non_negative_at("fj_ten", k, p.ten);
+    require_non_negative_at("fj_coh", k, p.coh);
+    require_non_negative_at("tan(fj_fa)", k, p.tan_fa);
+    require_non_negative_at("fj_fric", k, p.fric);
+    require_positive_at("fj_rmul", k, rmul[k]);
+    require_non_negative_at("fj_gap0", k, gap0[k]);
+    if (n_elements[k] < 1 || n_elements[k] > kMaxFlatElements)
+      fail_input("fj_nr[", k, "] = ", n_elements[k], " is not allowed: a 2D flat joint has 1 to ",
+                 kMaxFlatElements, " elements");
+    if (bonded[k] > 1)
+      fail_input("bonded[", k, "] = ", int(bonded[k]), " is not allowed: it must be 0 or 1");
+    if (bonded[k] && gap0[k] > 0.0)
+      fail_input("flat joint ", k, " is bonded with fj_gap0 = ", gap0[k],
+                 " m: only elements with zero gap can be bonded (PFC); give fj_gap0 = 0 or "
+                 "leave it unbonded");
+    keys.push_back(pair_key(a[k], b[k]));
+  }
+  keys.insert(keys.end(), F.key.begin(), F.key.end());
+  std::sort(keys.begin(), keys.end());
+  const auto dup = std::adjacent_find(keys.begin(), keys.end());
+  if (dup != keys.end())
+    fail_input("particle tags ", (*dup >> 32), " and ", (*dup & 0xffffffffu),
+               " would get two flat joints: one flat joint per pair is allowed");
+  for (std::size_t k = 0; k < nf; ++k)
+    if (std::binary_search(state.joints.sorted_keys.begin(), state.joints.sorted_keys.end(),
+                           pair_key(a[k], b[k])))
+      fail_input("particle tags ", a[k], " and ", b[k],
+                 " have a smooth joint and would get a flat joint too: one link per pair");
+  for (Index q = 0; q < state.bonds.size(); ++q) {
+    if (state.bonds.state[q] != kBonded) continue;
+    if (std::binary_search(keys.begin(), keys.end(),
+                           pair_key(state.bonds.tag_a[q], state.bonds.tag_b[q])))
+      fail_input("particle tags ", state.bonds.tag_a[q], " and ", state.bonds.tag_b[q],
+                 " have a parallel bond and would get a flat joint too: one link per pair");
+  }
+  for (std::size_t k = 0; k < nf; ++k) {
+    const Index ia = particles.index_of(a[k]), ib = particles.index_of(b[k]);
+    F.tag_a.push_back(a[k]);
+    F.tag_b.push_back(b[k]);
+    F.i.push_back(ia);
+    F.j.push_back(ib);
+    F.key.push_back(pair_key(a[k], b[k]));
+    F.params.push_back(params[k]);
+    FlatJointGeometry geo;
+    geo.n = n_elements[k];
+    geo.radius = rmul[k] * std::min(particles.radius[ia], particles.radius[ib]);
+    geo.gap0 = gap0[k];
+    geo.d0 = (particles.pos.row(ib) - particles.pos.row(ia)).norm();
+    F.geometry.push_back(geo);
+    FlatJointVars v;
+    v.gap = geo.gap0;
+    for (int e = 0; e < geo.n; ++e) v.state[e] = bonded[k] ? kFlatBonded : kFlatUnbonded;
+    F.vars.push_back(v);
+    F.fresh.push_back(0);
+    for (auto* col : {&F.fn, &F.fs, &F.moment, &F.released, &F.fx, &F.fy, &F.mi, &F.mj})
+      col->push_back(0.0);
+  }
+  F.sorted_keys = F.key;
+  std::sort(F.sorted_keys.begin(), F.sorted_keys.end());
 }
 
 }  // namespace gbm

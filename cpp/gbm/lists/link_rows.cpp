@@ -63,4 +63,27 @@ void refresh_joint_rows(State& state, Workspace& work) {
   build_adjacency(P.size(), J.i, J.j, J.adj_start, J.adj, work.grid.cursor);
 }
 
+void refresh_flat_joint_rows(State& state, Workspace& work) {
+  // flat joints live as long as both particles
+  const ParticleState& P = state.particles;
+  FlatJointTable& F = state.flat_joints;
+  bool all_alive = true;
+  work.keep.assign(static_cast<std::size_t>(F.size()), 1);
+  for (Index q = 0; q < F.size(); ++q) {
+    if (P.contains(F.tag_a[q]) && P.contains(F.tag_b[q])) {
+      F.i[q] = P.rtag[F.tag_a[q]];
+      F.j[q] = P.rtag[F.tag_b[q]];
+    } else {
+      work.keep[q] = 0;
+      all_alive = false;
+    }
+  }
+  if (!all_alive) {
+    F.compact(work.keep);
+    F.sorted_keys = F.key;
+    std::sort(F.sorted_keys.begin(), F.sorted_keys.end());
+  }
+  build_adjacency(P.size(), F.i, F.j, F.adj_start, F.adj, work.grid.cursor);
+}
+
 }  // namespace gbm

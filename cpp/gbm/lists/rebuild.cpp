@@ -28,14 +28,18 @@ Real recall(const Workspace& work, std::uint64_t key) {
   return (it != h.end() && it->first == key) ? it->second : 0.0;
 }
 
-/// Drop the candidate pairs of the contact list that are smooth-joint pairs.
+/// Drop the candidate pairs of the contact list that are smooth- or flat-joint pairs.
 void exclude_joint_pairs(const State& state, ContactTable& C) {
   const std::vector<std::uint64_t>& keys = state.joints.sorted_keys;
-  if (keys.empty()) return;  // a scene without joints pays nothing
+  const std::vector<std::uint64_t>& flat = state.flat_joints.sorted_keys;
+  if (keys.empty() && flat.empty()) return;  // a scene without joints pays nothing
   const TagArray& tag = state.particles.tag;
   std::size_t w = 0;
   for (std::size_t c = 0; c < C.i.size(); ++c) {
-    if (std::binary_search(keys.begin(), keys.end(), pair_key(tag[C.i[c]], tag[C.j[c]]))) continue;
+    const std::uint64_t key = pair_key(tag[C.i[c]], tag[C.j[c]]);
+    if (std::binary_search(keys.begin(), keys.end(), key) ||
+        std::binary_search(flat.begin(), flat.end(), key))
+      continue;
     C.i[w] = C.i[c];
     C.j[w] = C.j[c];
     ++w;
@@ -96,7 +100,7 @@ void build_wall_contacts(const Model& model, State& state, const Workspace& work
 }
 
 /// The stability limit over every spring that can act before the next rebuild (Gershgorin).
-Real stability_bound(const State& state, Workspace& work) {
+Real stability_bound(const Model& model, const State& state, Workspace& work) {
   const ParticleState& P = state.particles;
   const ContactTable& C = state.contacts;
   const WallContactTable& W = state.wall_contacts;
@@ -131,6 +135,17 @@ Real stability_bound(const State& state, Workspace& work) {
     bound.add_spring(a, c, nj, J.params[q].kn * area, cross(ri, nj), cross(rj, nj));
     bound.add_spring(a, c, sj, J.params[q].ks * area, cross(ri, sj), cross(rj, sj));
   }
+  const FlatJointTable& F = state.flat_joints;
+  for (Index q = 0; q < F.size(); ++q) {
+    // every element bonded: K_n = k_n·2R̄t, K_s = k_s·2R̄t, K_θ = k_n·t(2R̄)³/12 (open or
+    // unbonded elements only lower the stiffness, so this bounds every state)
+    const Index a = F.i[q], c = F.j[q];
+    const CentreLine line = centre_line(P, a, c);
+    const FlatJointParams& p = F.params[q];
+    const Real len = 2.0 * F.geometry[q].radius, area = len * model.thickness;
+    bound.add_pair(a, c, line.n, p.kn * area, p.ks * area, p.kn * area * len * len / 12.0,
+                   P.radius[a], P.radius[c]);
+  }
   return bound.limit();
 }
 
@@ -139,13 +154,14 @@ Real stability_bound(const State& state, Workspace& work) {
 Real rebuild_lists(const Model& model, State& state, Workspace& work, Real skin) {
   remember_shear_history(state, work);
   refresh_joint_rows(state, work);
+  refresh_flat_joint_rows(state, work);
   build_contacts(model, state, work, skin);
   refresh_bond_rows(state, work);
   build_wall_contacts(model, state, work, skin);
   state.pos_at_build = state.particles.pos;
   state.clock.max_disp = 0.0;
   for (Wall& w : state.walls) w.moved.setZero();
-  return stability_bound(state, work);
+  return stability_bound(model, state, work);
 }
 
 }  // namespace gbm

@@ -27,4 +27,7 @@ void refresh_bond_rows(State& state, Workspace& work);
 /// Drop joints of removed particles; refresh the others' rows from their tags.
 void refresh_joint_rows(State& state, Workspace& work);
 
+/// Drop flat joints of removed particles; refresh the others' rows from their tags.
+void refresh_flat_joint_rows(State& state, Workspace& work);
+
 }  // namespace gbm

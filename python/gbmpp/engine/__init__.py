@@ -1,12 +1,12 @@
 """The engine face: the only package that talks to the C++ core (``gbmpp._core``).
 
-``Simulation`` holds the discs, walls, bonds and joints and steps them; ``ParallelBond`` and
-``SmoothJoint`` are the link parameters in PFC's names; ``write_h5``/``read_h5`` are the plain
-HDF5 files of the engine's writer.
+``Simulation`` holds the discs, walls, bonds and joints and steps them; ``ParallelBond``,
+``SmoothJoint`` and ``FlatJoint`` are the link parameters in PFC's names; ``write_h5`` and
+``read_h5`` are the plain HDF5 files of the engine's writer.
 """
 
 from gbmpp.engine.files import read_h5, write_h5
-from gbmpp.engine.links import ParallelBond, SmoothJoint
+from gbmpp.engine.links import FlatJoint, ParallelBond, SmoothJoint
 from gbmpp.engine.simulation import (
     MAX_STEPS,
     MAX_THREADS,
@@ -19,6 +19,7 @@ from gbmpp.engine.vocabulary import (
     BondState,
     CrackFamily,
     CrackMode,
+    FlatElementState,
     JointState,
     count_cracks,
 )
@@ -28,6 +29,8 @@ __all__ = [
     "BondState",
     "CrackFamily",
     "CrackMode",
+    "FlatElementState",
+    "FlatJoint",
     "JointState",
     "count_cracks",
     "MAX_STEPS",

@@ -9,7 +9,7 @@ import numpy as np
 
 from gbmpp import _core
 from gbmpp.engine.convert import ArrayLike, real
-from gbmpp.engine.links import ParallelBond, SmoothJoint
+from gbmpp.engine.links import FlatJoint, ParallelBond, SmoothJoint
 from gbmpp.engine.vocabulary import count_cracks
 from gbmpp.util.validate import float_array, tag_array
 
@@ -130,6 +130,68 @@ class LinkTables:
             state = flags.astype(np.uint8)
         self._core.add_smooth_joints(a, b, *per_joint, np.ascontiguousarray(nrm), state)
         return n
+
+    def add_flat_joints(
+        self,
+        tags_a: ArrayLike,
+        tags_b: ArrayLike,
+        joint: FlatJoint,
+        bonded: ArrayLike | None = None,
+        factors: Mapping[str, ArrayLike] | None = None,
+    ) -> int:
+        """Install flat joints between the tag pairs; they start unloaded at the current
+        geometry (the interface takes its normal from the centre line, as PFC's). ``bonded``
+        (F,) bools, if given, says per joint whether its elements start bonded in place of
+        ``joint.bonded``. ``factors`` as for add_parallel_bonds (fj_ten, fj_coh; fj_kn and
+        fj_ks). A pair holds one link: not also a bond or smooth joint. Returns the count."""
+        a, b = tag_array("tags_a", tags_a), tag_array("tags_b", tags_b)
+        if a.shape != b.shape or a.ndim != 1:
+            raise ValueError(f"tags_a {a.shape} and tags_b {b.shape} must be 1-D and equally long")
+        n = len(a)
+        f = link_factors(factors, n)
+        radii = self.radii
+        kn, ks = joint.stiffness(
+            radii[self._core.rows_of(a.tolist())], radii[self._core.rows_of(b.tolist())]
+        )
+        if bonded is None:
+            state = np.full(n, 1 if joint.bonded else 0, dtype=np.uint8)
+        else:
+            flags = np.asarray(bonded)
+            if flags.shape != (n,) or flags.dtype != np.bool_:
+                raise ValueError(
+                    f"bonded must be {n} bools (one per flat joint), got shape "
+                    f"{flags.shape} of {flags.dtype}"
+                )
+            state = flags.astype(np.uint8)
+
+        def column(v: float) -> np.ndarray:
+            return np.full(n, float(v))
+
+        k = f["stiffness"]
+        self._core.add_flat_joints(
+            a,
+            b,
+            kn * k,
+            ks * k,
+            joint.fj_ten * f["tension"],
+            joint.fj_coh * f["cohesion"],
+            column(np.tan(np.radians(joint.fj_fa))),
+            column(joint.fj_fric),
+            np.full(n, int(joint.fj_nr), dtype=np.int32),
+            column(joint.fj_rmul),
+            column(joint.fj_gap0),
+            state,
+        )
+        return n
+
+    def flat_joints(self) -> dict[str, np.ndarray]:
+        """Copy of the flat-joint table, per joint (F,): tags, resultant normal force fn
+        (compression +) and shear force fs along ẑ × n̂ [N] and moment [N·m] on the second disc,
+        n_elements, half-length radius R̄ and installation gap gap0 [m], centre gap [m, open +],
+        relative rotation [rad], the parameters in PFC's names (fj_kn, fj_ks [Pa/m], fj_ten,
+        fj_coh [Pa], tan_fj_fa, fj_fric); per element (F, 8): element_fn, element_fs [N] and
+        element_state (FlatElementState: PFC's fj_state; slots past n_elements are 0)."""
+        return dict(self._core.flat_joints())
 
     def joints(self) -> dict[str, np.ndarray]:
         """Copy of the joint table: tags, joint normal (nx, ny), area, closure un and dilation [m],

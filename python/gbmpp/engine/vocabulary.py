@@ -3,21 +3,23 @@ every code and key with its unit).
 
 The codes are the C++ core's own enums, as Python IntEnums: ``CrackFamily`` and ``CrackMode`` in
 the crack log's ``family`` and ``mode`` columns, ``BondState`` (PFC's pb_state) and
-``JointState`` (sj_state) in the link tables' ``state`` columns. An IntEnum compares equal to its
+``JointState`` (sj_state) in the link tables' ``state`` columns, ``FlatElementState`` (fj_state)
+in the flat-joint table's ``element_state``. An IntEnum compares equal to its
 code, so ``cracks["family"] == CrackFamily.smooth_joint`` selects grain-boundary cracks.
 
 Crack counts are named ``cracks`` (all), ``cracks_<mode>``, ``cracks_<family>`` and
 ``cracks_<family>_<mode>`` with the enum members' names, e.g. ``cracks_smooth_joint_shear``:
 the same name in ``Simulation.crack_counts()``, a test's history columns and summary, the sweep
 tables and every file. In a grain-based specimen parallel bonds are the intragrain links and
-smooth joints the grain boundaries.
+smooth joints the grain boundaries; flat joints (each element a crack of its own) may be either,
+as the rock file chooses.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from gbmpp._core import BondState, CrackFamily, CrackMode, JointState
+from gbmpp._core import BondState, CrackFamily, CrackMode, FlatElementState, JointState
 
 __all__ = [
     "BY_FAMILY_AND_MODE",
@@ -25,6 +27,7 @@ __all__ = [
     "BondState",
     "CrackFamily",
     "CrackMode",
+    "FlatElementState",
     "JointState",
     "count_cracks",
 ]

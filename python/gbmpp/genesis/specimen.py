@@ -1,6 +1,7 @@
 """A grain-based specimen: a bonded fine packing overlaid with polygonal grains. Contacts inside a
-grain get that mineral's parallel bond; contacts across grains get a smooth joint whose normal is
-the normal of the grain edge the centre line crosses (the nearest shared edge otherwise)."""
+grain get that mineral's link (a parallel bond or a flat joint); contacts across grains get the
+rock's grain-boundary link: a smooth joint whose normal is the normal of the grain edge the
+centre line crosses (the nearest shared edge otherwise), or a flat joint."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from gbmpp.engine import Simulation
+from gbmpp.engine import FlatJoint, Simulation
 from gbmpp.genesis.boundaries import joint_normals, microcracked
 from gbmpp.genesis.cache import cached_pack_box, rock_packing_inputs
 from gbmpp.genesis.geometry import Outline, containing_polygon
@@ -223,7 +224,10 @@ def make_specimen(
         if np.any(sel):
             n = int(sel.sum())
             factors = None if m.scatter.empty else m.scatter.factors(seed, "bond", k, n)
-            n_bonds += sim.add_parallel_bonds(a[sel], b[sel], m.bond, factors)
+            if isinstance(m.bond, FlatJoint):
+                n_bonds += sim.add_flat_joints(a[sel], b[sel], m.bond, factors=factors)
+            else:
+                n_bonds += sim.add_parallel_bonds(a[sel], b[sel], m.bond, factors)
     across = ~inside
     normals, fallback = joint_normals(
         grains, ga[across], gb[across], pos[row[a[across]]], pos[row[b[across]]]
@@ -231,18 +235,18 @@ def make_specimen(
     cracked = microcracked(seed, rock.microcrack_fraction, ga[across], gb[across])
     scatter = rock.joint_scatter
     n_across = int(across.sum())
-    n_joints = (
-        sim.add_smooth_joints(
-            a[across],
-            b[across],
-            rock.joint,
-            normals,
-            bonded=rock.joint.bonded & ~cracked,
-            factors=None if scatter.empty else scatter.factors(seed, "joint", 0, n_across),
+    joint_factors = None if scatter.empty else scatter.factors(seed, "joint", 0, n_across)
+    bonded = rock.joint.bonded & ~cracked
+    if not np.any(across):
+        n_joints = 0
+    elif isinstance(rock.joint, FlatJoint):  # its interface turns with the centre line
+        n_joints = sim.add_flat_joints(
+            a[across], b[across], rock.joint, bonded=bonded, factors=joint_factors
         )
-        if np.any(across)
-        else 0
-    )
+    else:
+        n_joints = sim.add_smooth_joints(
+            a[across], b[across], rock.joint, normals, bonded=bonded, factors=joint_factors
+        )
     # the vessel is gone: relax the locked-in genesis stress into the bonds
     for _ in range(40):
         sim.run(250)

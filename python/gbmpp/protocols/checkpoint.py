@@ -9,12 +9,14 @@ from typing import Any
 
 import numpy as np
 
-from gbmpp.engine import Simulation
+from gbmpp.engine import CrackFamily, Simulation
 from gbmpp.genesis import Specimen
 from gbmpp.io.legacy import CRACK_COUNTS_0_1, HISTORY_0_1, SNAPSHOT_0_1, renamed
 from gbmpp.io.specimen_file import read_test_file, write_test_file
 from gbmpp.protocols.platens import HISTORY_KEYS, Loading
 from gbmpp.protocols.state import TestState
+
+FLAT_COUNTS = f"cracks_{CrackFamily.flat_joint.name}"  # the counts added with flat joints
 
 
 def write_checkpoint(path: str | Path, state: TestState) -> Path:
@@ -87,7 +89,12 @@ def _state(
         },
         HISTORY_0_1,
     )
-    load.history = {k: stored[k].tolist() for k in HISTORY_KEYS}
+    # a file written before flat joints existed has no flat-joint crack columns: it had none
+    n_rows = len(stored["axial_strain"])
+    load.history = {
+        k: stored[k].tolist() if k in stored or not k.startswith(FLAT_COUNTS) else [0] * n_rows
+        for k in HISTORY_KEYS
+    }
     for k, strain in enumerate(lm["snapshot_strains"]):
         prefix = f"protocol/snapshots/{k:04d}/"
         snap = {name[len(prefix) :]: v for name, v in data.items() if name.startswith(prefix)}

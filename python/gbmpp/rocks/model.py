@@ -1,7 +1,10 @@
 """Rock description: minerals (area fraction, grain-size distribution, density, parallel-bond
 micro-parameters, colour) and the rock (grain-boundary smooth joints, linear contacts, particle
-radii, porosity). Validated on construction; loadable from and savable to TOML (the rock file
-format: rocks/presets/ldb-granite.toml is an annotated example).
+radii, porosity). Grain interiors are parallel bonds or flat joints (``[minerals.bond]`` or
+``[minerals.flat_joint]``), grain boundaries smooth joints or flat joints (``[joint]`` or
+``[boundary_flat_joint]``), as the rock file chooses. Validated on construction; loadable from
+and savable to TOML (the rock file format: rocks/presets/ldb-granite.toml is an annotated
+example).
 
 Grain sizes are equivalent diameters d = 2√(A/π) of the grain polygons [m], uniform between
 ``d_min`` and ``d_max`` (PFC's uniform size distribution). A mean and a standard deviation
@@ -20,7 +23,7 @@ from typing import Any
 
 import tomli_w
 
-from gbmpp.engine import ParallelBond, SmoothJoint
+from gbmpp.engine import FlatJoint, ParallelBond, SmoothJoint
 from gbmpp.rocks.scatter import LinkScatter
 from gbmpp.util.config import build_dataclass, check_table, dataclass_fields, read_toml
 from gbmpp.util.validate import finite_positive, number
@@ -36,11 +39,12 @@ def _name(field_name: str, value: Any) -> None:
         raise ValueError(f"{field_name} = {value!r} is not allowed: give a non-empty string")
 
 
-def _instance(field_name: str, value: Any, cls: type) -> None:
+def _instance(field_name: str, value: Any, cls: type | tuple[type, ...]) -> None:
     if not isinstance(value, cls):
-        raise ValueError(
-            f"{field_name} = {value!r} is not allowed: it must be a gbmpp.{cls.__name__}"
+        names = " or ".join(
+            f"gbmpp.{c.__name__}" for c in (cls if isinstance(cls, tuple) else (cls,))
         )
+        raise ValueError(f"{field_name} = {value!r} is not allowed: it must be a {names}")
 
 
 @dataclass(frozen=True)
@@ -91,7 +95,7 @@ class Mineral:
     fraction: float
     grain_size: GrainSize
     density: float  # kg/m³
-    bond: ParallelBond
+    bond: ParallelBond | FlatJoint  # the links inside its grains
     color: str = "#999999"
     # per-bond scatter of this mineral's bond strengths and stiffnesses (none: all alike)
     scatter: LinkScatter = field(default_factory=LinkScatter)
@@ -106,7 +110,7 @@ class Mineral:
             )
         _instance(f"grain_size of {self.name}", self.grain_size, GrainSize)
         finite_positive(f"density of {self.name}", self.density)
-        _instance(f"bond of {self.name}", self.bond, ParallelBond)
+        _instance(f"bond of {self.name}", self.bond, (ParallelBond, FlatJoint))
         _instance(f"scatter of {self.name}", self.scatter, LinkScatter)
         if not isinstance(self.color, str):  # written to TOML, read back as a string
             raise ValueError(
@@ -137,7 +141,7 @@ class Rock:
 
     name: str
     minerals: tuple[Mineral, ...]
-    joint: SmoothJoint
+    joint: SmoothJoint | FlatJoint  # the links on grain boundaries
     contact: LinearContact
     radius_min: float  # m, smallest disc radius of the fine packing
     radius_ratio: float = 1.66  # Rmax/Rmin
@@ -159,7 +163,7 @@ class Rock:
         object.__setattr__(self, "minerals", tuple(self.minerals))
         for k, m in enumerate(self.minerals):
             _instance(f"minerals[{k}]", m, Mineral)
-        _instance("joint", self.joint, SmoothJoint)
+        _instance("joint", self.joint, (SmoothJoint, FlatJoint))
         _instance("contact", self.contact, LinearContact)
         _instance("joint_scatter", self.joint_scatter, LinkScatter)
         if not isinstance(self.notes, Mapping) or not all(
@@ -240,7 +244,7 @@ class Rock:
                 "d_max": m.grain_size.d_max,
                 "density": m.density,
                 "color": m.color,
-                "bond": strip(m.bond),
+                ("flat_joint" if isinstance(m.bond, FlatJoint) else "bond"): strip(m.bond),
             }
             | scatter(m.scatter)
             for m in self.minerals
@@ -255,7 +259,9 @@ class Rock:
                 "isotropic_stress": self.isotropic_stress,
                 "microcrack_fraction": self.microcrack_fraction,
                 "contact": strip(self.contact),
-                "joint": strip(self.joint),
+                ("boundary_flat_joint" if isinstance(self.joint, FlatJoint) else "joint"): strip(
+                    self.joint
+                ),
             }
             | ({"joint_scatter": joint_scatter["scatter"]} if joint_scatter else {})
             | {"minerals": minerals, "notes": dict(self.notes)}
@@ -281,23 +287,20 @@ def _rock_from_dict(data: Mapping[str, Any], source: str) -> Rock:
             "microcrack_fraction",
             "contact",
             "joint",
+            "boundary_flat_joint",
             "joint_scatter",
             "minerals",
             "notes",
         ],
         source,
-        ["name", "radius_min", "contact", "joint", "minerals"],
+        ["name", "radius_min", "contact", "minerals"],
     )
     contact = build_dataclass(
         LinearContact,
         check_table(top.pop("contact"), dataclass_fields(LinearContact), f"{source} [contact]"),
         f"{source} [contact]",
     )
-    joint = build_dataclass(
-        SmoothJoint,
-        check_table(top.pop("joint"), dataclass_fields(SmoothJoint), f"{source} [joint]"),
-        f"{source} [joint]",
-    )
+    joint = _one_link(top, source, {"joint": SmoothJoint, "boundary_flat_joint": FlatJoint})
     if "joint_scatter" in top:
         top["joint_scatter"] = LinkScatter.from_dict(
             top["joint_scatter"], f"{source} [joint_scatter]"
@@ -310,15 +313,12 @@ def _rock_from_dict(data: Mapping[str, Any], source: str) -> Rock:
         where = f"{source} minerals[{k}]"
         m = check_table(
             entry,
-            ["name", "fraction", "d_min", "d_max", "density", "color", "bond", "scatter"],
+            ["name", "fraction", "d_min", "d_max", "density", "color", "bond", "flat_joint"]
+            + ["scatter"],
             where,
-            ["name", "fraction", "d_min", "d_max", "density", "bond"],
+            ["name", "fraction", "d_min", "d_max", "density"],
         )
-        bond = build_dataclass(
-            ParallelBond,
-            check_table(m.pop("bond"), dataclass_fields(ParallelBond), f"{where}.bond"),
-            f"{where}.bond",
-        )
+        bond = _one_link(m, where, {"bond": ParallelBond, "flat_joint": FlatJoint}, ".")
         if "scatter" in m:
             m["scatter"] = LinkScatter.from_dict(m["scatter"], f"{where}.scatter")
         size = build_dataclass(GrainSize, {"d_min": m.pop("d_min"), "d_max": m.pop("d_max")}, where)
@@ -326,6 +326,19 @@ def _rock_from_dict(data: Mapping[str, Any], source: str) -> Rock:
     return build_dataclass(
         Rock, top | {"contact": contact, "joint": joint, "minerals": tuple(minerals)}, source
     )
+
+
+def _one_link(table: dict[str, Any], where: str, kinds: Mapping[str, type], sep: str = " ") -> Any:
+    """The one link table of `kinds` (key → class) that `table` holds, built and removed from it;
+    a ValueError names `where` if it holds none or more than one."""
+    given = [k for k in kinds if k in table]
+    if len(given) != 1:
+        listing = " or ".join(f"[{k}]" for k in kinds)
+        raise ValueError(f"{where}: give exactly one of {listing}, got {len(given)}")
+    key = given[0]
+    cls = kinds[key]
+    label = f"{where}{sep}[{key}]" if sep == " " else f"{where}.{key}"
+    return build_dataclass(cls, check_table(table.pop(key), dataclass_fields(cls), label), label)
 
 
 def loads_rock(text: str, source: str = "rock") -> Rock:

@@ -215,31 +215,19 @@ def apply_knobs(rock: Rock, factors: Mapping[str, float]) -> Rock:
     f = {k: float(factors.get(k, 1.0)) for k in KNOBS}
     f["tension"] *= f["strength"]  # every strength: tension and cohesion alike
     f["cohesion"] *= f["strength"]
-    j = rock.joint
-    sj_kn = j.sj_kn * f["stiffness"]
-    joint = dataclasses.replace(
-        j,
-        sj_kn=sj_kn,
-        sj_ks=j.sj_ks * f["stiffness"] / f["kratio"],
-        sj_ten=j.sj_ten * f["tension"] * f["boundary"] * f["joint_ten"],
-        sj_coh=j.sj_coh * f["cohesion"] * f["boundary"],
+    stiff = {"stiffness": f["stiffness"], "kratio": f["kratio"]}
+    joint = rock.joint.scaled(
+        tension=f["tension"] * f["boundary"] * f["joint_ten"],
+        cohesion=f["cohesion"] * f["boundary"],
+        **stiff,
     )
-    minerals = []
-    for m in rock.minerals:
-        b = m.bond
-        if b.pb_emod is not None and b.pb_kratio is not None:
-            stiff = {"pb_emod": b.pb_emod * f["stiffness"], "pb_kratio": b.pb_kratio * f["kratio"]}
-        else:  # a bond has one stiffness pair or the other (ParallelBond checks it)
-            assert b.pb_kn is not None and b.pb_ks is not None
-            stiff = {
-                "pb_kn": b.pb_kn * f["stiffness"],
-                "pb_ks": b.pb_ks * f["stiffness"] / f["kratio"],
-            }
-        bond = dataclasses.replace(
-            b,
-            pb_ten=b.pb_ten * f["tension"] * f["grain"],
-            pb_coh=b.pb_coh * f["cohesion"] * f["grain"],
-            **stiff,
+    minerals = [
+        dataclasses.replace(
+            m,
+            bond=m.bond.scaled(
+                tension=f["tension"] * f["grain"], cohesion=f["cohesion"] * f["grain"], **stiff
+            ),
         )
-        minerals.append(dataclasses.replace(m, bond=bond))
+        for m in rock.minerals
+    ]
     return dataclasses.replace(rock, minerals=tuple(minerals), joint=joint)

@@ -17,6 +17,7 @@ from gbmpp.genesis import Specimen
 LINK_LABELS = {
     CrackFamily.parallel_bond: "parallel bond (intragrain)",
     CrackFamily.smooth_joint: "smooth joint (grain boundary)",
+    CrackFamily.flat_joint: "flat-joint element",
 }
 
 
@@ -84,8 +85,11 @@ def report_figure(res: Result) -> Figure:
     a = ax[1, 0]
     for family in CrackFamily:
         for mode in CrackMode:
-            label = f"{LINK_LABELS[family]}, {mode.name}"
-            a.plot(ea, h[f"cracks_{family.name}_{mode.name}"], label=label)
+            key = f"cracks_{family.name}_{mode.name}"
+            # a family the specimen does not have is left out (and files from before it existed
+            # have no column for it)
+            if key in h and np.any(h[key]):
+                a.plot(ea, h[key], label=f"{LINK_LABELS[family]}, {mode.name}")
     a.plot(ea, h["cracks"], "k-", lw=1.5, label="total")
     a.set_xlabel("axial strain [10⁻³]")
     a.set_ylabel("cracks")
@@ -111,8 +115,11 @@ def report_figure(res: Result) -> Figure:
         for family, colour in (
             (CrackFamily.parallel_bond, "tab:red"),
             (CrackFamily.smooth_joint, "tab:blue"),
+            (CrackFamily.flat_joint, "tab:green"),
         ):
             sel = c["family"] == family
+            if not np.any(sel):
+                continue
             a.scatter(
                 c["x"][sel] * 1e3, c["y"][sel] * 1e3, s=2, c=colour, label=LINK_LABELS[family]
             )
