@@ -103,7 +103,9 @@ def test_bad_grain_size():
 
 
 def test_unknown_rock():
-    with pytest.raises(ValueError, match=r"unknown rock 'granite-x': use one of \['ldb-granite'\]"):
+    with pytest.raises(
+        ValueError, match=r"unknown rock 'granite-x': use one of \['ldb-granite', 'pc2004-bpm'\]"
+    ):
         rocks.get("granite-x")
 
 

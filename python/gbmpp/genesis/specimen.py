@@ -20,7 +20,7 @@ from gbmpp.genesis.cache import cached_pack_box, rock_packing_inputs
 from gbmpp.genesis.geometry import Outline, containing_polygon
 from gbmpp.genesis.grains import METHODS, GrainStructure, build_grains
 from gbmpp.genesis.packing import Packing, check_threads, uniform_radii
-from gbmpp.rocks import Rock
+from gbmpp.rocks import LinearContact, Rock
 from gbmpp.rocks.heterogeneity import design_heterogeneity, realised_heterogeneity
 
 SHAPES = ("rectangle", "disc")
@@ -183,15 +183,19 @@ def make_specimen(
         keep = outline.contains(pos)
         pos, rad = pos[keep], rad[keep]
 
-    grains = build_grains(
-        rock,
-        outline,
-        seed=int(rng.integers(2**31)),
-        method=grain_method,
-        progress=progress,
-        threads=threads,
-        packing_cache=packing_cache,
-    )
+    grain_seed = int(rng.integers(2**31))
+    if not rock.grain_structure:  # a bonded-particle model: the outline is its only "grain"
+        grains = single_grain(outline)
+    else:
+        grains = build_grains(
+            rock,
+            outline,
+            seed=grain_seed,
+            method=grain_method,
+            progress=progress,
+            threads=threads,
+            packing_cache=packing_cache,
+        )
     owner = containing_polygon(pos, grains.polygons)
     lost = np.flatnonzero(owner < 0)
     if len(lost):  # on the outline's edge, outside every clipped polygon: the nearest seed
@@ -210,7 +214,7 @@ def make_specimen(
     tags = np.array(sim.tags)
     order = tags - first
     pos, rad, owner, mineral = pos[order], rad[order], owner[order], mineral[order]
-    sim.set_linear(emod=rock.contact.emod, kratio=rock.contact.kratio, fric=rock.contact.fric)
+    set_contacts(sim, rock.contact)
     sim.grains[:] = owner
     sim.minerals[:] = mineral
     a, b = sim.pairs_within_gap(BOND_GAP * rock.radius_min)
@@ -236,16 +240,24 @@ def make_specimen(
     scatter = rock.joint_scatter
     n_across = int(across.sum())
     joint_factors = None if scatter.empty else scatter.factors(seed, "joint", 0, n_across)
-    bonded = rock.joint.bonded & ~cracked
-    if not np.any(across):
+    if not np.any(across) or rock.joint is None:  # a BPM has no boundary
         n_joints = 0
     elif isinstance(rock.joint, FlatJoint):  # its interface turns with the centre line
         n_joints = sim.add_flat_joints(
-            a[across], b[across], rock.joint, bonded=bonded, factors=joint_factors
+            a[across],
+            b[across],
+            rock.joint,
+            bonded=rock.joint.bonded & ~cracked,
+            factors=joint_factors,
         )
     else:
         n_joints = sim.add_smooth_joints(
-            a[across], b[across], rock.joint, normals, bonded=bonded, factors=joint_factors
+            a[across],
+            b[across],
+            rock.joint,
+            normals,
+            bonded=rock.joint.bonded & ~cracked,
+            factors=joint_factors,
         )
     # the vessel is gone: relax the locked-in genesis stress into the bonds
     for _ in range(40):
@@ -268,13 +280,43 @@ def make_specimen(
         int(cracked.sum()),
     )
     whole = ~grains.clipped
+    # a BPM's grains are its discs: H over the disc diameters
+    sizes, kinds = (
+        (grains.equivalent_diameter[whole], grains.mineral[whole])
+        if rock.grain_structure
+        else (2 * rad, np.zeros(len(rad), dtype=int))
+    )
     spec.heterogeneity = {
         "design": design_heterogeneity(rock),
         "realised": realised_heterogeneity(
-            grains.equivalent_diameter[whole],
-            grains.mineral[whole],
-            grains.area_fractions(len(rock.minerals)),
-            len(rock.minerals),
+            sizes, kinds, grains.area_fractions(len(rock.minerals)), len(rock.minerals)
         ),
     }
     return spec
+
+
+def set_contacts(sim: Simulation, contact: LinearContact) -> None:
+    """The linear contacts of `contact`'s convention (docs/theory.md, "Contact-stiffness
+    conventions")."""
+    if contact.convention == "pfc2d-3":  # per-ball k = 2tE_c, two in series: k_n = tE_c
+        kn = sim.thickness * contact.emod
+        sim.set_linear(kn=kn, ks=kn / contact.kratio, fric=contact.fric)
+    else:
+        sim.set_linear(emod=contact.emod, kratio=contact.kratio, fric=contact.fric)
+
+
+def single_grain(outline: Outline) -> GrainStructure:
+    """The grain structure of a bonded-particle model: one grain, the outline, of mineral 0
+    (clipped: it is no grain whose size means anything)."""
+    centre = outline.vertices.mean(axis=0)
+    return GrainStructure(
+        polygons=[outline.vertices.copy()],
+        mineral=np.zeros(1, dtype=np.int64),
+        area=np.array([outline.area]),
+        clipped=np.ones(1, dtype=bool),
+        edges={},
+        seeds=centre.reshape(1, 2),
+        seed_radii=np.zeros(1),
+        outline=outline,
+        method="none",
+    )

@@ -32,6 +32,7 @@ FRACTION_TOLERANCE = 1e-6  # area fractions must sum to 1 within this (they are 
 # A random 2D packing cannot be denser than hexagonal close packing (porosity 0.093); above 0.4
 # the discs no longer form a connected solid at the low genesis stress.
 POROSITY_RANGE = (0.10, 0.40)
+RADIUS_RATIO = 1.66  # default Rmax/Rmin (Potyondy & Cundall 2004)
 
 
 def _name(field_name: str, value: Any) -> None:
@@ -119,15 +120,28 @@ class Mineral:
             )
 
 
+# How a contact's stiffness follows from emod (docs/theory.md, "Contact-stiffness conventions"):
+# "deformability" PFC 5+: k_n = 2 min(R1, R2) t E*/(R1 + R2); "pfc2d-3" PFC2D 3.x (Potyondy &
+# Cundall 2004): each ball has k_n = 2t E_c and a contact's is the two in series, k_n = t E_c,
+# whatever the radii
+CONVENTIONS = ("deformability", "pfc2d-3")
+
+
 @dataclass(frozen=True)
 class LinearContact:
-    """Linear contacts between discs (PFC ``linear``, deformability method)."""
+    """Linear contacts between discs (PFC ``linear``): stiffness from ``emod`` by the
+    ``convention`` (deformability method, or PFC2D 3.x's per-ball stiffness)."""
 
-    emod: float  # Pa, E*
+    emod: float  # Pa, E* (E_c in the pfc2d-3 convention)
     kratio: float  # kn/ks
     fric: float = 0.5
+    convention: str = "deformability"
 
     def __post_init__(self) -> None:
+        if self.convention not in CONVENTIONS:
+            raise ValueError(
+                f"contact convention = {self.convention!r} is not allowed: use one of {CONVENTIONS}"
+            )
         finite_positive("contact emod", self.emod)
         finite_positive("contact kratio", self.kratio)
         fric = number("contact fric", self.fric, "a finite number >= 0")
@@ -141,10 +155,10 @@ class Rock:
 
     name: str
     minerals: tuple[Mineral, ...]
-    joint: SmoothJoint | FlatJoint  # the links on grain boundaries
+    joint: SmoothJoint | FlatJoint | None  # the links on grain boundaries (None: a BPM's)
     contact: LinearContact
     radius_min: float  # m, smallest disc radius of the fine packing
-    radius_ratio: float = 1.66  # Rmax/Rmin
+    radius_ratio: float = RADIUS_RATIO  # Rmax/Rmin
     porosity: float = 0.16  # 2D porosity of the fine packing
     isotropic_stress: float = 0.1e6  # Pa, installed at genesis
     notes: Mapping[str, str] = field(default_factory=dict)  # where each number came from
@@ -153,6 +167,9 @@ class Rock:
     microcrack_fraction: float = 0.0
     # per-joint scatter of the grain-boundary joints' strengths and stiffnesses (none: all alike)
     joint_scatter: LinkScatter = field(default_factory=LinkScatter)
+    # False: a plain bonded-particle model (BPM): no grains, every contact its one mineral's
+    # bond, no joint (the mineral's grain size is then the disc diameters', 2R_min to 2R_max)
+    grain_structure: bool = True
 
     def __post_init__(self) -> None:
         _name("rock name", self.name)
@@ -163,7 +180,12 @@ class Rock:
         object.__setattr__(self, "minerals", tuple(self.minerals))
         for k, m in enumerate(self.minerals):
             _instance(f"minerals[{k}]", m, Mineral)
-        _instance("joint", self.joint, (SmoothJoint, FlatJoint))
+        if not isinstance(self.grain_structure, bool):
+            raise ValueError(
+                f"grain_structure = {self.grain_structure!r} is not allowed: true or false"
+            )
+        if self.grain_structure or self.joint is not None:
+            _instance("joint", self.joint, (SmoothJoint, FlatJoint))
         _instance("contact", self.contact, LinearContact)
         _instance("joint_scatter", self.joint_scatter, LinkScatter)
         if not isinstance(self.notes, Mapping) or not all(
@@ -206,7 +228,12 @@ class Rock:
                 f"radius_min × radius_ratio = {self.radius_min!r} × "
                 f"{self.radius_ratio!r} is not allowed: radius_max must be finite"
             )
-        for m in self.minerals:
+        if not self.grain_structure and len(self.minerals) != 1:
+            raise ValueError(
+                f"a rock with grain_structure = false has {len(self.minerals)} minerals: a "
+                "bonded-particle model has exactly one (its bond is every contact's)"
+            )
+        for m in self.minerals if self.grain_structure else ():  # a BPM's grains are its discs
             if m.grain_size.mean < 2 * self.radius_max:
                 raise ValueError(
                     f"grain size of {m.name} (mean {m.grain_size.mean:.4g} m) is not allowed: it "
@@ -229,7 +256,10 @@ class Rock:
     # ------------------------------------------------------------------ TOML
     def to_dict(self) -> dict[str, Any]:
         def strip(obj: Any) -> dict[str, Any]:
-            return {k: v for k, v in dataclasses.asdict(obj).items() if v is not None}
+            out = {k: v for k, v in dataclasses.asdict(obj).items() if v is not None}
+            if out.get("convention") == "deformability":  # the default, as before it existed
+                del out["convention"]
+            return out
 
         def scatter(value: LinkScatter) -> dict[str, Any]:
             # written only where there is one: a rock without scatter keeps the dict (and so the
@@ -259,10 +289,17 @@ class Rock:
                 "isotropic_stress": self.isotropic_stress,
                 "microcrack_fraction": self.microcrack_fraction,
                 "contact": strip(self.contact),
-                ("boundary_flat_joint" if isinstance(self.joint, FlatJoint) else "joint"): strip(
-                    self.joint
-                ),
             }
+            | (
+                {}
+                if self.joint is None
+                else {
+                    (
+                        "boundary_flat_joint" if isinstance(self.joint, FlatJoint) else "joint"
+                    ): strip(self.joint)
+                }
+            )
+            | ({} if self.grain_structure else {"grain_structure": False})
             | ({"joint_scatter": joint_scatter["scatter"]} if joint_scatter else {})
             | {"minerals": minerals, "notes": dict(self.notes)}
         )
@@ -289,6 +326,7 @@ def _rock_from_dict(data: Mapping[str, Any], source: str) -> Rock:
             "joint",
             "boundary_flat_joint",
             "joint_scatter",
+            "grain_structure",
             "minerals",
             "notes",
         ],
@@ -300,7 +338,12 @@ def _rock_from_dict(data: Mapping[str, Any], source: str) -> Rock:
         check_table(top.pop("contact"), dataclass_fields(LinearContact), f"{source} [contact]"),
         f"{source} [contact]",
     )
-    joint = _one_link(top, source, {"joint": SmoothJoint, "boundary_flat_joint": FlatJoint})
+    grains = top.get("grain_structure", True)
+    if not isinstance(grains, bool):
+        raise ValueError(f"{source}: grain_structure = {grains!r} is not allowed: true or false")
+    kinds = {"joint": SmoothJoint, "boundary_flat_joint": FlatJoint}
+    # a bonded-particle model has no grain boundary: a joint is optional and unused
+    joint = _one_link(top, source, kinds) if grains or set(kinds) & set(top) else None
     if "joint_scatter" in top:
         top["joint_scatter"] = LinkScatter.from_dict(
             top["joint_scatter"], f"{source} [joint_scatter]"
@@ -316,8 +359,16 @@ def _rock_from_dict(data: Mapping[str, Any], source: str) -> Rock:
             ["name", "fraction", "d_min", "d_max", "density", "color", "bond", "flat_joint"]
             + ["scatter"],
             where,
-            ["name", "fraction", "d_min", "d_max", "density"],
+            ["name", "fraction", "density"] + (["d_min", "d_max"] if grains else []),
         )
+        if not grains and "d_min" not in m and "d_max" not in m:
+            # a bonded-particle model: each disc is a grain of its own
+            r_min = finite_positive("radius_min", top["radius_min"])
+            ratio = finite_positive("radius_ratio", top.get("radius_ratio", RADIUS_RATIO))
+            m |= {"d_min": 2 * r_min, "d_max": 2 * r_min * ratio}
+        for key in ("d_min", "d_max"):
+            if key not in m:
+                raise ValueError(f"{where}: missing key(s) ['{key}']")
         bond = _one_link(m, where, {"bond": ParallelBond, "flat_joint": FlatJoint}, ".")
         if "scatter" in m:
             m["scatter"] = LinkScatter.from_dict(m["scatter"], f"{where}.scatter")

@@ -216,10 +216,14 @@ def apply_knobs(rock: Rock, factors: Mapping[str, float]) -> Rock:
     f["tension"] *= f["strength"]  # every strength: tension and cohesion alike
     f["cohesion"] *= f["strength"]
     stiff = {"stiffness": f["stiffness"], "kratio": f["kratio"]}
-    joint = rock.joint.scaled(
-        tension=f["tension"] * f["boundary"] * f["joint_ten"],
-        cohesion=f["cohesion"] * f["boundary"],
-        **stiff,
+    joint = (
+        None
+        if rock.joint is None  # a bonded-particle model has no grain boundary
+        else rock.joint.scaled(
+            tension=f["tension"] * f["boundary"] * f["joint_ten"],
+            cohesion=f["cohesion"] * f["boundary"],
+            **stiff,
+        )
     )
     minerals = [
         dataclasses.replace(
