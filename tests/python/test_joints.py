@@ -336,3 +336,42 @@ def test_slip_and_dilation_energy_closes():
     assert slip > 0.9 * mu * KN * A * closure * 2 * travel  # μF_n·(path), F_n grew by dilation
     # 0.1 % measured: the prescribed velocity jumps at each phase change (an O(Δt) work error)
     assert slip == pytest.approx(work, rel=5e-3)
+
+
+@pytest.mark.parametrize(
+    "kind, kw",
+    [
+        (gbmpp.SmoothJoint, {"sj_emod": 62e9, "sj_kratio": 2.5}),
+        (gbmpp.ParallelBond, {"pb_emod": 62e9, "pb_kratio": 2.5, "pb_ten": 1.0, "pb_coh": 1.0}),
+        (gbmpp.FlatJoint, {"fj_emod": 62e9, "fj_kratio": 2.5, "fj_ten": 1.0, "fj_coh": 1.0}),
+    ],
+)
+def test_deformability_keeps_the_stiffness_per_contact_when_discs_shrink(kind, kw):
+    """k_n = E*/(R1 + R2) per unit area on a section 2λ min(R) t: the contact's k_n·A is
+    2E* t min(R)/(R1 + R2), unchanged when every radius is scaled (so E does not move with
+    R_min in a lattice, whose E depends on the contact stiffnesses only)."""
+    link = kind(**kw)
+    rng = np.random.default_rng(0)
+    r_a, r_b = rng.uniform(1e-4, 1.66e-4, 50), rng.uniform(1e-4, 1.66e-4, 50)
+    per_contact = []
+    for scale in (1.0, 0.5, 1 / 3):
+        kn, ks = link.stiffness(scale * r_a, scale * r_b)
+        area = 2 * np.minimum(r_a, r_b) * scale
+        per_contact.append((kn * area, ks * area))
+        np.testing.assert_allclose(kn / ks, 2.5, rtol=1e-14)
+    for other in per_contact[1:]:
+        np.testing.assert_allclose(other, per_contact[0], rtol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "kw, match",
+    [
+        ({"sj_emod": 1e9}, "sj_emod and sj_kratio must both be given"),
+        ({"sj_emod": -1e9, "sj_kratio": 2.0}, "sj_emod = -1000000000.0 is not allowed"),
+        ({"sj_emod": 1e9, "sj_kratio": 2.0, "sj_kn": 1.0, "sj_ks": 1.0}, "sj_kn and sj_ks, or"),
+        ({}, "a smooth joint needs sj_kn and sj_ks, or sj_emod and sj_kratio"),
+    ],
+)
+def test_smooth_joint_stiffness_is_given_one_way(kw, match):
+    with pytest.raises(ValueError, match=match):
+        gbmpp.SmoothJoint(**kw)

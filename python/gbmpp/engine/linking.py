@@ -103,14 +103,18 @@ class LinkTables:
             raise ValueError(f"normals must have shape ({len(a)}, 2) or (2,), got {nrm.shape}")
         n = len(a)
         f = link_factors(factors, n)
+        radii = self.radii
+        kn, ks = joint.stiffness(
+            radii[self._core.rows_of(a.tolist())], radii[self._core.rows_of(b.tolist())]
+        )
 
         def column(v: float) -> np.ndarray:
             return np.full(n, float(v))
 
         k = f["stiffness"]
         per_joint = [
-            joint.sj_kn * k,
-            joint.sj_ks * k,
+            kn * k,
+            ks * k,
             column(joint.sj_fric),
             column(np.tan(np.radians(joint.sj_da))),
             joint.sj_ten * f["tension"],

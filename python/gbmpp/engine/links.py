@@ -6,10 +6,66 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
 from gbmpp.util.validate import number
+
+
+# Every link's stiffness per unit area is given directly (kn, ks in Pa/m) or by the deformability
+# method (emod E* in Pa and kratio κ*: k_n = E*/(R1 + R2), k_s = k_n/κ*, so that the stiffness
+# per contact, k_n·2R̄t, does not change with the disc size). `p` is the PFC prefix (pb, sj, fj).
+def _check_stiffness(p: str, what: str, kn: Any, ks: Any, emod: Any, kratio: Any) -> None:
+    direct = kn is not None or ks is not None
+    deform = emod is not None or kratio is not None
+    if direct == deform:
+        raise ValueError(f"{what} needs {p}_kn and {p}_ks, or {p}_emod and {p}_kratio")
+    if direct and (kn is None or ks is None):
+        raise ValueError(f"{p}_kn and {p}_ks must both be given")
+    if deform:
+        if emod is None or kratio is None:
+            raise ValueError(f"{p}_emod and {p}_kratio must both be given")
+        if not (math.isfinite(emod) and emod > 0):
+            raise ValueError(f"{p}_emod = {emod} is not allowed: it must be > 0 Pa")
+        if not (math.isfinite(kratio) and kratio > 0):
+            raise ValueError(f"{p}_kratio = {kratio} is not allowed: it must be > 0")
+    for name, value in ((f"{p}_kn", kn), (f"{p}_ks", ks)):
+        if value is not None and not (math.isfinite(value) and value >= 0.0):
+            raise ValueError(f"{name} = {value} is not allowed: it must be finite and >= 0")
+
+
+def _pair_stiffness(
+    kn: float | None,
+    ks: float | None,
+    emod: float | None,
+    kratio: float | None,
+    r_a: np.ndarray,
+    r_b: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per-link (k_n, k_s) in Pa/m for links between discs of radii r_a, r_b [m]."""
+    if emod is not None and kratio is not None:
+        k = emod / (np.asarray(r_a) + np.asarray(r_b))
+        return k, k / kratio
+    n = np.broadcast(r_a, r_b).shape
+    assert kn is not None and ks is not None  # _check_stiffness: one pair or the other
+    return np.full(n, float(kn)), np.full(n, float(ks))
+
+
+def _scaled_stiffness(
+    kn: float | None,
+    ks: float | None,
+    emod: float | None,
+    kratio: float | None,
+    stiffness: float,
+    kratio_factor: float,
+) -> tuple[bool, float, float]:
+    """(deformability?, first, second) of the stiffness pair scaled by the calibration knobs:
+    (emod × stiffness, kratio × kratio_factor) or (kn × stiffness, ks × stiffness/kratio_factor)."""
+    if emod is not None and kratio is not None:
+        return True, emod * stiffness, kratio * kratio_factor
+    assert kn is not None and ks is not None
+    return False, kn * stiffness, ks * stiffness / kratio_factor
 
 
 @dataclass(frozen=True)
@@ -45,20 +101,10 @@ class ParallelBond:
             value = getattr(self, name)
             if value is not None:  # a number (not a bool or a string), named if not
                 number(name, value, "a real number")
-        direct = self.pb_kn is not None or self.pb_ks is not None
-        deform = self.pb_emod is not None or self.pb_kratio is not None
-        if direct == deform:
-            raise ValueError("a parallel bond needs pb_kn and pb_ks, or pb_emod and pb_kratio")
-        if direct and (self.pb_kn is None or self.pb_ks is None):
-            raise ValueError("pb_kn and pb_ks must both be given")
-        if deform:
-            if self.pb_emod is None or self.pb_kratio is None:
-                raise ValueError("pb_emod and pb_kratio must both be given")
-            if not (math.isfinite(self.pb_emod) and self.pb_emod > 0):
-                raise ValueError(f"pb_emod = {self.pb_emod} is not allowed: it must be > 0 Pa")
-            if not (math.isfinite(self.pb_kratio) and self.pb_kratio > 0):
-                raise ValueError(f"pb_kratio = {self.pb_kratio} is not allowed: it must be > 0")
-        for name in ("pb_ten", "pb_coh", "pb_kn", "pb_ks"):
+        _check_stiffness(
+            "pb", "a parallel bond", self.pb_kn, self.pb_ks, self.pb_emod, self.pb_kratio
+        )
+        for name in ("pb_ten", "pb_coh"):
             value = getattr(self, name)
             if value is not None and not (math.isfinite(value) and value >= 0.0):
                 raise ValueError(f"{name} = {value} is not allowed: it must be finite and >= 0")
@@ -71,12 +117,7 @@ class ParallelBond:
 
     def stiffness(self, r_a: np.ndarray, r_b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Per-bond (k̄n, k̄s) in Pa/m for bonds between discs of radii r_a, r_b [m]."""
-        if self.pb_emod is not None and self.pb_kratio is not None:
-            kn = self.pb_emod / (np.asarray(r_a) + np.asarray(r_b))
-            return kn, kn / self.pb_kratio
-        n = np.broadcast(r_a, r_b).shape
-        assert self.pb_kn is not None and self.pb_ks is not None  # __post_init__: both or none
-        return np.full(n, float(self.pb_kn)), np.full(n, float(self.pb_ks))
+        return _pair_stiffness(self.pb_kn, self.pb_ks, self.pb_emod, self.pb_kratio, r_a, r_b)
 
     def scaled(
         self,
@@ -87,12 +128,12 @@ class ParallelBond:
     ) -> ParallelBond:
         """This bond with its strengths times `tension` and `cohesion`, its normal stiffness times
         `stiffness` and its kn/ks ratio times `kratio` (calibration knobs)."""
-        if self.pb_emod is not None and self.pb_kratio is not None:
-            stiff = {"pb_emod": self.pb_emod * stiffness, "pb_kratio": self.pb_kratio * kratio}
-        else:
-            assert self.pb_kn is not None and self.pb_ks is not None  # __post_init__
-            stiff = {"pb_kn": self.pb_kn * stiffness, "pb_ks": self.pb_ks * stiffness / kratio}
-        return replace(self, pb_ten=self.pb_ten * tension, pb_coh=self.pb_coh * cohesion, **stiff)
+        out = replace(self, pb_ten=self.pb_ten * tension, pb_coh=self.pb_coh * cohesion)
+        k = (self.pb_kn, self.pb_ks, self.pb_emod, self.pb_kratio)
+        deform, first, second = _scaled_stiffness(*k, stiffness, kratio)
+        if deform:
+            return replace(out, pb_emod=first, pb_kratio=second)
+        return replace(out, pb_kn=first, pb_ks=second)
 
 
 @dataclass(frozen=True)
@@ -103,10 +144,15 @@ class SmoothJoint:
     A bonded joint (``bonded=True``, PFC sj_state 3) is elastic until ``sj_ten`` or the Coulomb
     strength ``sj_coh + σ·tan(sj_fa)`` is exceeded; an unbonded or broken one carries no tension
     and slips at ``sj_fric·Fn``, dilating at ``sj_da``. The section is A = 2·sj_rmul·min(R1, R2)·t.
+
+    Stiffness is given directly (``sj_kn``, ``sj_ks``) or by the deformability method
+    (``sj_emod`` E* in Pa and ``sj_kratio`` κ*: k_n = E*/(R1 + R2), k_s = k_n/κ*, as the parallel
+    bond's), which keeps the joint stiffness per contact, k_n·A, and so E, when the discs are
+    made smaller.
     """
 
-    sj_kn: float
-    sj_ks: float
+    sj_kn: float | None = None
+    sj_ks: float | None = None
     sj_fric: float = 0.0
     sj_da: float = 0.0
     sj_ten: float = 0.0
@@ -114,13 +160,21 @@ class SmoothJoint:
     sj_fa: float = 0.0
     sj_rmul: float = 1.0
     bonded: bool = True
+    sj_emod: float | None = None
+    sj_kratio: float | None = None
 
     def __post_init__(self) -> None:
-        for name in ("sj_kn", "sj_ks", "sj_fric", "sj_da", "sj_ten", "sj_coh", "sj_fa", "sj_rmul"):
+        for name in ("sj_fric", "sj_da", "sj_ten", "sj_coh", "sj_fa", "sj_rmul"):
             number(name, getattr(self, name), "a real number")
+        for name in ("sj_kn", "sj_ks", "sj_emod", "sj_kratio"):
+            if getattr(self, name) is not None:
+                number(name, getattr(self, name), "a real number")
         if not isinstance(self.bonded, bool | np.bool_):
             raise ValueError(f"bonded = {self.bonded!r} is not allowed: it must be True or False")
-        for name in ("sj_kn", "sj_ks", "sj_fric", "sj_ten", "sj_coh"):
+        _check_stiffness(
+            "sj", "a smooth joint", self.sj_kn, self.sj_ks, self.sj_emod, self.sj_kratio
+        )
+        for name in ("sj_fric", "sj_ten", "sj_coh"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise ValueError(f"{name} = {value} is not allowed: it must be finite and >= 0")
@@ -140,13 +194,16 @@ class SmoothJoint:
     ) -> SmoothJoint:
         """This joint with its strengths times `tension` and `cohesion`, its normal stiffness
         times `stiffness` and its kn/ks ratio times `kratio` (calibration knobs)."""
-        return replace(
-            self,
-            sj_kn=self.sj_kn * stiffness,
-            sj_ks=self.sj_ks * stiffness / kratio,
-            sj_ten=self.sj_ten * tension,
-            sj_coh=self.sj_coh * cohesion,
-        )
+        out = replace(self, sj_ten=self.sj_ten * tension, sj_coh=self.sj_coh * cohesion)
+        k = (self.sj_kn, self.sj_ks, self.sj_emod, self.sj_kratio)
+        deform, first, second = _scaled_stiffness(*k, stiffness, kratio)
+        if deform:
+            return replace(out, sj_emod=first, sj_kratio=second)
+        return replace(out, sj_kn=first, sj_ks=second)
+
+    def stiffness(self, r_a: np.ndarray, r_b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Per-joint (k_n, k_s) in Pa/m for joints between discs of radii r_a, r_b [m]."""
+        return _pair_stiffness(self.sj_kn, self.sj_ks, self.sj_emod, self.sj_kratio, r_a, r_b)
 
 
 MAX_FLAT_ELEMENTS = 8  # the engine's kMaxFlatElements
@@ -193,19 +250,10 @@ class FlatJoint:
             value = getattr(self, name)
             if value is not None:
                 number(name, value, "a real number")
-        direct = self.fj_kn is not None or self.fj_ks is not None
-        deform = self.fj_emod is not None or self.fj_kratio is not None
-        if direct == deform:
-            raise ValueError("a flat joint needs fj_kn and fj_ks, or fj_emod and fj_kratio")
-        if direct and (self.fj_kn is None or self.fj_ks is None):
-            raise ValueError("fj_kn and fj_ks must both be given")
-        if deform and (self.fj_emod is None or self.fj_kratio is None):
-            raise ValueError("fj_emod and fj_kratio must both be given")
-        for name in ("fj_emod", "fj_kratio", "fj_rmul"):
-            value = getattr(self, name)
-            if value is not None and not (math.isfinite(value) and value > 0.0):
-                raise ValueError(f"{name} = {value} is not allowed: it must be finite and > 0")
-        for name in ("fj_ten", "fj_coh", "fj_fric", "fj_kn", "fj_ks", "fj_gap0"):
+        _check_stiffness("fj", "a flat joint", self.fj_kn, self.fj_ks, self.fj_emod, self.fj_kratio)
+        if not (math.isfinite(self.fj_rmul) and self.fj_rmul > 0.0):
+            raise ValueError(f"fj_rmul = {self.fj_rmul} is not allowed: it must be finite and > 0")
+        for name in ("fj_ten", "fj_coh", "fj_fric", "fj_gap0"):
             value = getattr(self, name)
             if value is not None and not (math.isfinite(value) and value >= 0.0):
                 raise ValueError(f"{name} = {value} is not allowed: it must be finite and >= 0")
@@ -229,12 +277,7 @@ class FlatJoint:
 
     def stiffness(self, r_a: np.ndarray, r_b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Per-joint (k_n, k_s) in Pa/m for flat joints between discs of radii r_a, r_b [m]."""
-        if self.fj_emod is not None and self.fj_kratio is not None:
-            kn = self.fj_emod / (np.asarray(r_a) + np.asarray(r_b))
-            return kn, kn / self.fj_kratio
-        n = np.broadcast(r_a, r_b).shape
-        assert self.fj_kn is not None and self.fj_ks is not None  # __post_init__: both or none
-        return np.full(n, float(self.fj_kn)), np.full(n, float(self.fj_ks))
+        return _pair_stiffness(self.fj_kn, self.fj_ks, self.fj_emod, self.fj_kratio, r_a, r_b)
 
     def scaled(
         self,
@@ -246,7 +289,8 @@ class FlatJoint:
         """This flat joint with its strengths times `tension` and `cohesion`, its normal stiffness
         times `stiffness` and its kn/ks ratio times `kratio` (calibration knobs)."""
         out = replace(self, fj_ten=self.fj_ten * tension, fj_coh=self.fj_coh * cohesion)
-        if self.fj_emod is not None and self.fj_kratio is not None:
-            return replace(out, fj_emod=self.fj_emod * stiffness, fj_kratio=self.fj_kratio * kratio)
-        assert self.fj_kn is not None and self.fj_ks is not None  # __post_init__
-        return replace(out, fj_kn=self.fj_kn * stiffness, fj_ks=self.fj_ks * stiffness / kratio)
+        k = (self.fj_kn, self.fj_ks, self.fj_emod, self.fj_kratio)
+        deform, first, second = _scaled_stiffness(*k, stiffness, kratio)
+        if deform:
+            return replace(out, fj_emod=first, fj_kratio=second)
+        return replace(out, fj_kn=first, fj_ks=second)
