@@ -65,14 +65,15 @@ void Simulation::compute_forces(Real dt) {
   const BondTable& B = state.bonds;
   const JointTable& J = state.joints;
   const FlatJointTable& F = state.flat_joints;
-  const GatherSources sources = {GatherSource{C.adj_start.data(), C.adj.data(), C.fx.data(),
-                                              C.fy.data(), C.mi.data(), C.mj.data()},
-                                 GatherSource{B.adj_start.data(), B.adj.data(), B.fx.data(),
-                                              B.fy.data(), B.mi.data(), B.mj.data()},
-                                 GatherSource{J.adj_start.data(), J.adj.data(), J.fx.data(),
-                                              J.fy.data(), J.mi.data(), J.mj.data()},
-                                 GatherSource{F.adj_start.data(), F.adj.data(), F.fx.data(),
-                                              F.fy.data(), F.mi.data(), F.mj.data()}};
+  const GatherSources sources = {
+      GatherSource{C.adj_start.data(), C.adj.data(), C.fx.data(), C.fy.data(), C.mi.data(),
+                   C.mj.data(), C.size() == 0},
+      GatherSource{B.adj_start.data(), B.adj.data(), B.fx.data(), B.fy.data(), B.mi.data(),
+                   B.mj.data(), B.size() == 0},
+      GatherSource{J.adj_start.data(), J.adj.data(), J.fx.data(), J.fy.data(), J.mi.data(),
+                   J.mj.data(), J.size() == 0},
+      GatherSource{F.adj_start.data(), F.adj.data(), F.fx.data(), F.fy.data(), F.mi.data(),
+                   F.mj.data(), F.size() == 0}};
   Index bad = gather_forces(model, state.particles, sources, threads_);
   const FamilyTotals walls = wall_forces(model, state, dt);
 

@@ -49,6 +49,7 @@ struct GatherSource {
   const Index* start;
   const Index* adj;
   const Real *fx, *fy, *mi, *mj;
+  bool empty;  ///< no links: the gather skips the family (and its offsets' memory traffic)
 };
 
 /// The families the gather sums, in this order: linear contacts, parallel bonds, smooth joints,

@@ -25,6 +25,7 @@ Index gather_forces(const Model& model, ParticleState& P, const GatherSources& s
     // branch-free: the side bit picks the sign of the force and which moment applies (a
     // data-dependent branch here mispredicts about every other entry)
     const auto add = [&sx, &sy, &sm, k](const GatherSource src) {
+      if (src.empty) return;  // the same for every particle: predicted, and often hoisted
       const Index e1 = src.start[k + 1];
       for (Index e = src.start[k]; e < e1; ++e) {
         const Index v = src.adj[e];
