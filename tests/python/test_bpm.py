@@ -4,6 +4,7 @@ the rock file, the specimen's links, and the stiffness of every contact against 
 from __future__ import annotations
 
 import dataclasses
+import json
 
 import numpy as np
 import pytest
@@ -100,3 +101,16 @@ def test_a_bpm_has_one_mineral_and_a_grained_rock_needs_its_joint(bpm):
     d = bpm.to_dict() | {"grain_structure": "no"}
     with pytest.raises(ValueError, match="grain_structure = 'no' is not allowed"):
         gbmpp.Rock.from_dict(d)
+
+
+def test_cli_runs_a_bpm_ucs(tmp_path, bpm):
+    from gbmpp.cli import main  # noqa: PLC0415 - the CLI is the thing under test
+
+    bpm.save(tmp_path / "bpm.toml")
+    out = tmp_path / "run"
+    args = ["ucs", "--rock", str(tmp_path / "bpm.toml"), "--width", "0.012", "--height", "0.024"]
+    assert main([*args, "--strain-rate", "4", "--out", str(out), "--quiet"]) == 0
+    assert (out / "report.png").stat().st_size > 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["cracks"] == s["cracks_parallel_bond"] > 0 and s["cracks_smooth_joint"] == 0
+    assert s["n_joints"] == 0 and s["n_grains"] == 1
