@@ -11,7 +11,7 @@ import pytest
 
 from gbmpp import rocks
 from gbmpp.rocks import load_rock
-from gbmpp.studies.calibration import calibrate, load_rounds, measure
+from gbmpp.studies.calibration import calibrate, judged, load_rounds, measure, seed_fraction
 from gbmpp.studies.sweep import Task
 from gbmpp.studies.targets import KNOBS, Target, apply_knobs, spec_from_dict
 
@@ -115,7 +115,10 @@ def test_newton_rounds_meet_coupled_targets(tmp_path):
     assert res["converged"], res["best"]["measured"]
     assert len(res["rounds"]) <= 8
     # a [report] quantity is measured and logged but does not hold convergence back
-    assert "cd_ratio 1 (off) [report]" in (tmp_path / "calibration.log").read_text()
+    assert (
+        "cd_ratio 1 (0% of seeds in) (off) [report]" in (tmp_path / "calibration.log").read_text()
+    )
+    assert res["rounds"][-1]["seeds_inside"]["ucs"] == 1.0
     assert res["rounds"][-1]["reported"] == {"cd_ratio": False}
     best = res["best"]["measured"]
     for q, t in spec.targets.items():
@@ -163,6 +166,23 @@ def test_measure_names_failed_tasks_and_averages_the_rest():
     assert m["ucs"] == pytest.approx(110e6) and m["ucs_sd"] == pytest.approx(math.sqrt(200e12))
     assert m["ci_ratio"] == pytest.approx(0.45) and m["cd_ratio"] == pytest.approx(0.9)
     assert m["ucs_bts"] == pytest.approx(11.0) and m["bts_n"] == 1
+
+
+def test_a_target_is_met_only_when_enough_seeds_are_inside():
+    spec = spec_from_dict({"rock": "ldb-granite", "targets": LDB}, "t.toml")
+    ucs = spec.targets["ucs"]
+    lo, hi = ucs.bounds
+    inside, outside = 0.5 * (lo + hi), hi * 1.1
+    four_of_five = {"ucs": inside, "ucs_seeds": [inside] * 4 + [outside]}
+    three_of_five = {"ucs": inside, "ucs_seeds": [inside] * 3 + [outside] * 2}
+    assert seed_fraction(ucs, four_of_five) == pytest.approx(0.8)
+    assert judged(spec, ucs, four_of_five) and not judged(spec, ucs, three_of_five)
+    # a mean outside the band fails however many seeds are in
+    assert not judged(spec, ucs, {"ucs": outside, "ucs_seeds": [inside] * 5})
+    spec.seed_fraction = 0.0  # the mean alone, as gbmpp 0.1 judged
+    assert judged(spec, ucs, three_of_five)
+    with pytest.raises(ValueError, match="seed_fraction = 1.5 is not allowed"):
+        spec_from_dict({"rock": "ldb-granite", "targets": LDB, "seed_fraction": 1.5}, "t.toml")
 
 
 def test_target_bounds_and_aim():

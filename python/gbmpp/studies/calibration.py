@@ -29,7 +29,11 @@ over the seeds; then every knob moves at once by a Newton step in logarithms,
 ``Δlog f = −J⁻¹(log y − log y*)``, where J = d log y/d log f starts as the diagonal of prior
 sensitivities and learns the cross terms by Broyden's rank-one update after every round (a
 boundary strength that also lifts UCS). Steps are capped at ×2 per knob. It stops when every
-target is met on the seed mean, or after ``max_rounds``. Every round is logged.
+target is met: its seed mean inside the band and at least ``seed_fraction`` (default 0.8) of
+the seeds inside too, or after ``max_rounds``. The Newton step drives each seed mean to its
+band's centre, which for a symmetric scatter is where the most seeds fall inside; the best
+round is the one with the most targets met, then the most seeds inside, then the smallest miss.
+Every round is logged, with the fraction of seeds inside every band (``seeds_inside``).
 
 The packings are computed once per seed and reused (gbmpp.genesis.cache): a round costs only
 bonding and the tests. The contact stiffness is a genesis parameter and stays as given.
@@ -87,6 +91,7 @@ def measure(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     failed row is named in ``failed`` and left out of the means."""
     ucs = [r for r in rows if r["test"] == "ucs" and r["status"] == "ok"]
     bts = [r for r in rows if r["test"] == "brazilian" and r["status"] == "ok"]
+    bts_of = {r.get("seed"): r["tensile_strength_pa"] for r in bts}
 
     per = {
         "ucs": [r["peak_stress_pa"] for r in ucs],
@@ -96,13 +101,32 @@ def measure(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
         # the primary definitions (docs/thresholds.md)
         "ci_ratio": [r["crack_initiation_pa"] / r["peak_stress_pa"] for r in ucs],
         "cd_ratio": [r["crack_damage_pa"] / r["peak_stress_pa"] for r in ucs],
+        # per seed: that seed's UCS over its own BTS
+        "ucs_bts": [
+            r["peak_stress_pa"] / bts_of[r.get("seed")] for r in ucs if r.get("seed") in bts_of
+        ],
     }
     out: dict[str, Any] = {"failed": [r["name"] for r in rows if r["status"] != "ok"]}
     for k, v in per.items():
         out[k], out[f"{k}_sd"] = mean_sd(v)
         out[f"{k}_n"] = int(np.count_nonzero(np.isfinite(np.asarray(v, dtype=float))))
+        out[f"{k}_seeds"] = [float(x) for x in v]  # per seed, for the fraction inside a band
     out["ucs_bts"] = out["ucs"] / out["bts"] if out["bts"] > 0 else math.nan
     return out
+
+
+def seed_fraction(target: Any, measured: Mapping[str, Any]) -> float:
+    """The fraction of the seeds whose own value lies inside `target`'s band (a NaN counts as
+    outside; 0 without seeds)."""
+    values = measured.get(f"{target.quantity}_seeds", [])
+    return sum(target.met(v) for v in values) / len(values) if values else 0.0
+
+
+def judged(spec: CalibrationSpec, target: Any, measured: Mapping[str, Any]) -> bool:
+    """A target is met when the seed mean is inside its band and at least spec.seed_fraction of
+    the seeds are (docs/validation.md: a target met on the mean but not per seed is not met)."""
+    mean_ok = bool(target.met(measured.get(target.quantity, math.nan)))
+    return mean_ok and seed_fraction(target, measured) >= spec.seed_fraction - 1e-12
 
 
 def _active(spec: CalibrationSpec) -> list[str]:
@@ -246,22 +270,25 @@ def calibrate(
             r["round"] = rnd
         all_rows += rows
         measured = measure(rows)
-        met = {q: t.met(measured.get(q, math.nan)) for q, t in spec.targets.items()}
+        met = {q: judged(spec, t, measured) for q, t in spec.targets.items()}
+        inside = {q: seed_fraction(t, measured) for q, t in (spec.targets | spec.report).items()}
         history.append(
             {
                 "round": rnd,
                 "factors": dict(factors),
                 "measured": measured,
                 "met": met,
+                "seeds_inside": inside,
                 "rock": rock.to_dict(),
             }
         )
-        shown = met | {q: t.met(measured.get(q, math.nan)) for q, t in spec.report.items()}
+        shown = met | {q: judged(spec, t, measured) for q, t in spec.report.items()}
         history[-1]["reported"] = {q: shown[q] for q in spec.report}
         log(
             f"round {rnd} means: "
             + ", ".join(
-                f"{q} {measured.get(q, math.nan):.4g}{'' if ok else ' (off)'}"
+                f"{q} {measured.get(q, math.nan):.4g} ({inside[q]:.0%} of seeds in)"
+                + ("" if ok else " (off)")
                 + (" [report]" if q in spec.report else "")
                 for q, ok in shown.items()
             )
@@ -281,6 +308,7 @@ def calibrate(
         key=lambda h: (
             not h["measured"]["failed"],
             sum(h["met"].values()),
+            sum(h.get("seeds_inside", {}).get(q, 0.0) for q in spec.targets),
             -_miss(spec, h["measured"]),
         ),
     )

@@ -100,6 +100,9 @@ class CalibrationSpec:
     report: dict[str, Target] = field(default_factory=dict)  # measured and logged, not steered
     ucs: dict[str, Any] = field(default_factory=dict)  # protocol keyword arguments
     brazilian: dict[str, Any] = field(default_factory=dict)
+    # a target is met when the seed mean is inside its band and at least this fraction of the
+    # seeds is too (issue 19: 8 of 10); 0 judges the mean alone, as gbmpp 0.1 did
+    seed_fraction: float = 0.8
 
 
 def _target(name: str, table: Any) -> Target:
@@ -142,6 +145,7 @@ def spec_from_dict(data: Mapping[str, Any], source: str = "targets") -> Calibrat
         "specimen",
         "ucs",
         "brazilian",
+        "seed_fraction",
     ]
     if "ci_method" in data:  # the σci definition is not a calibration's choice
         raise ValueError(
@@ -180,6 +184,10 @@ def spec_from_dict(data: Mapping[str, Any], source: str = "targets") -> Calibrat
             f"{source}: max_rounds = {rounds!r} is not allowed: an integer in [1, 100]"
         )
     spec.max_rounds = rounds
+    frac = finite(f"{source}: seed_fraction", data.get("seed_fraction", spec.seed_fraction))
+    if not 0.0 <= frac <= 1.0:
+        raise ValueError(f"{source}: seed_fraction = {frac} is not allowed: it must lie in [0, 1]")
+    spec.seed_fraction = frac
     knobs = data.get("knobs", spec.knobs)
     if not (isinstance(knobs, list) and all(k in KNOBS for k in knobs)):
         raise ValueError(f"{source}: knobs = {knobs!r} is not allowed: a list from {list(KNOBS)}")
