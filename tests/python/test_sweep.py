@@ -263,3 +263,20 @@ def test_example_files_read_and_rise_in_h():
         "ci_ratio",
         "cd_ratio",
     }
+
+
+def test_every_example_file_reads():
+    """Each file in examples/ is a rock file (*-rock.toml), a targets file (*-targets.toml) or a
+    sweep file, and reads without error: a broken example is found here, not by a user."""
+    from gbmpp.rocks import load_rock  # noqa: PLC0415 - the three readers, side by side
+    from gbmpp.studies.targets import load_spec  # noqa: PLC0415
+
+    examples = sorted((Path(__file__).resolve().parents[2] / "examples").glob("*.toml"))
+    assert len(examples) >= 8
+    for path in examples:
+        if path.name.endswith("-rock.toml"):
+            load_rock(path)
+        elif path.name.endswith("-targets.toml"):
+            load_spec(path)
+        else:
+            assert load_sweep(path).tasks(), path.name
