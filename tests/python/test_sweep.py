@@ -204,6 +204,23 @@ def test_scatter_cases_carry_their_scatter_and_labels():
     assert spec.tasks()[-1].rock["joint_scatter"] == {"strength": law}
 
 
+def test_resolution_cases_change_the_disc_size_alone():
+    spec = sweep_from_dict(
+        {
+            "cases": [
+                {"name": "coarse", "radius_min": 0.27e-3},
+                {"name": "fine", "radius_min": 0.135e-3},
+            ]
+        }
+    )
+    coarse, fine = (c.rock for c in spec.cases)
+    assert (coarse.radius_min, fine.radius_min) == (0.27e-3, 0.135e-3)
+    assert dataclasses.replace(coarse, radius_min=fine.radius_min) == fine
+    assert spec.cases[1].labels["radius_min_m"] == 0.135e-3
+    with pytest.raises(ValueError, match=r"cases\[0\]: radius_min = -1"):
+        sweep_from_dict({"cases": [{"name": "bad", "radius_min": -1.0}]})
+
+
 def test_cli_sweep_writes_the_table(tmp_path, capsys):
     tiny_rock().save(tmp_path / "rock.toml")
     (tmp_path / "s.toml").write_text(

@@ -17,6 +17,7 @@ the seeds and straight-line fits of each quantity against the realised H.
     contrast = 0.0            # between-mineral contrast of the means (0: all equal)
     spread = 0.3              # relative half-width of each mineral's sizes
     mean = 2.2e-3             # optional: the mixture's d̄ to hold, m (default the base rock's)
+    radius_min = 0.191e-3     # optional: the disc size of this case, m (a resolution study)
     [cases.scatter.strength]  # optional: property scatter on every bond and joint
     distribution = "weibull"  # or "normal" with cv = sd/mean
     modulus = 5.0
@@ -24,6 +25,7 @@ the seeds and straight-line fits of each quantity against the realised H.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -111,7 +113,9 @@ class SweepSpec:
 
 def _level(source: str, k: int, entry: Any, base: Rock) -> Case:
     where = f"{source} cases[{k}]"
-    entry = check_table(entry, ["name", "contrast", "spread", "mean", "scatter"], where)
+    entry = check_table(
+        entry, ["name", "contrast", "spread", "mean", "scatter", "radius_min"], where
+    )
     name = entry.get("name", f"case{k}")
     if not (isinstance(name, str) and name and "/" not in name):
         raise ValueError(f"{where}: name = {name!r} is not allowed: a non-empty string without /")
@@ -130,6 +134,13 @@ def _level(source: str, k: int, entry: Any, base: Rock) -> Case:
         labels = {"contrast": c, "spread": h}
         if mean is not None:
             labels["mean_design_m"] = mean
+    if "radius_min" in entry:  # a resolution level: the disc size, everything else held
+        r = finite(f"{where}: radius_min", entry["radius_min"])
+        try:
+            rock = dataclasses.replace(rock, radius_min=r)
+        except ValueError as err:
+            raise ValueError(f"{where}: {err}") from None
+        labels["radius_min_m"] = r
     if "scatter" in entry:
         scatter = LinkScatter.from_dict(entry["scatter"], f"{where}.scatter")
         rock = with_scatter(rock, scatter)
