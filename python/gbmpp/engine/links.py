@@ -147,8 +147,9 @@ class SmoothJoint:
 
     Stiffness is given directly (``sj_kn``, ``sj_ks``) or by the deformability method
     (``sj_emod`` E* in Pa and ``sj_kratio`` κ*: k_n = E*/(R1 + R2), k_s = k_n/κ*, as the parallel
-    bond's), which keeps the joint stiffness per contact, k_n·A, and so E, when the discs are
-    made smaller.
+    bond's). A given sj_kn keeps a grain boundary's compliance per unit length, and so E, when
+    the discs are made smaller; sj_emod keeps the stiffness per contact instead and stiffens the
+    boundary (docs/theory.md, "Smooth joint").
     """
 
     sj_kn: float | None = None
