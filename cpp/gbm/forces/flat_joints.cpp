@@ -10,30 +10,8 @@
 
 namespace gbm {
 
-namespace {
-// The interface frame: n̂ along the centre line (the interface turns with the pair, as PFC's),
-// t̂ = ẑ × n̂, the contact point mid-gap and its lever arms from both centres.
-struct FlatFrame {
-  Real d;         ///< m, centre distance
-  Real nx, ny;    ///< n̂ from i to j
-  Real rix, riy;  ///< m, x_c − x_i
-  Real rjx, rjy;  ///< m, x_c − x_j
-};
-
-inline FlatFrame flat_frame(const Real* px, const Real* pr, Index i, Index j) {
-  const PairFrame f = pair_frame(px, i, j);
-  const Real ci = pr[i] + 0.5 * (f.d - pr[i] - pr[j]);
-  FlatFrame g;
-  g.d = f.d;
-  g.nx = f.nx;
-  g.ny = f.ny;
-  g.rix = ci * f.nx;
-  g.riy = ci * f.ny;
-  g.rjx = g.rix - f.dx;
-  g.rjy = g.riy - f.dy;
-  return g;
-}
-}  // namespace
+// The interface frame: n̂ along the centre line (it turns with the pair, as PFC's), t̂ = ẑ × n̂,
+// the contact point mid-gap (pair_frame.hpp).
 
 FamilyTotals flat_joint_forces(const Model& model, State& state, Workspace& work, Real dt,
                                int threads) {
@@ -52,26 +30,27 @@ FamilyTotals flat_joint_forces(const Model& model, State& state, Workspace& work
   const Real* pw = P.spin.data();
   const Real* pr = P.radius.data();
   const Real thickness = model.thickness;
+  const bool track = model.track_energy;
 #pragma omp parallel for schedule(static) num_threads(threads) if (nchunk > 1) reduction(+ : failed)
   for (Index ch = 0; ch < nchunk; ++ch) {
     Real e = 0.0, dissipated = 0.0, lost = 0.0;
     const Index q1 = std::min(nf, (ch + 1) * kChunk);
     for (Index q = ch * kChunk; q < q1; ++q) {
       const Index i = F.i[q], j = F.j[q];
-      const FlatFrame g = flat_frame(px, pr, i, j);
+      const MidGapPoint g = mid_gap_point(px, pr, i, j);
       // velocity of each body's material point at x_c: v + ω ẑ × r
       const Real dux = (pv[2 * j] - pw[j] * g.rjy) - (pv[2 * i] - pw[i] * g.riy);
       const Real duy = (pv[2 * j + 1] + pw[j] * g.rjx) - (pv[2 * i + 1] + pw[i] * g.rix);
-      const Real tx = -g.ny, ty = g.nx;  // t̂ = ẑ × n̂
+      const Real tx = -g.f.ny, ty = g.f.nx;  // t̂ = ẑ × n̂
       const Real dus = (dux * tx + duy * ty) * dt;
       const FlatJointGeometry& geo = F.geometry[q];
-      const Real gap = geo.gap0 + (g.d - geo.d0);
-      const FlatJointUpdate u = FlatJointEvaluator::update(gap, dus, (pw[j] - pw[i]) * dt,
-                                                           F.vars[q], F.params[q], geo, thickness);
+      const Real gap = geo.gap0 + (g.f.d - geo.d0);
+      const FlatJointUpdate u = FlatJointEvaluator::update(
+          gap, dus, (pw[j] - pw[i]) * dt, F.vars[q], F.params[q], geo, thickness, track);
       F.fn[q] = u.fn;
       F.fs[q] = u.fs;
       F.moment[q] = u.moment;
-      const Real fx = u.fn * g.nx + u.fs * tx, fy = u.fn * g.ny + u.fs * ty;  // on j
+      const Real fx = u.fn * g.f.nx + u.fs * tx, fy = u.fn * g.f.ny + u.fs * ty;  // on j
       F.fx[q] = fx;
       F.fy[q] = fy;
       F.mi[q] = -(g.rix * fy - g.riy * fx) - u.moment;
@@ -104,7 +83,7 @@ void log_flat_joint_cracks(State& state) {
     if (!broke) continue;
     F.fresh[q] = 0;
     const Index i = F.i[q], j = F.j[q];
-    const FlatFrame g = flat_frame(P.pos.data(), P.radius.data(), i, j);
+    const MidGapPoint g = mid_gap_point(P.pos.data(), P.radius.data(), i, j);
     const FlatJointGeometry& geo = F.geometry[q];
     int n_broke = 0;
     for (int b = 0; b < geo.n; ++b) n_broke += (broke >> b) & 1;
@@ -115,9 +94,9 @@ void log_flat_joint_cracks(State& state) {
       const Real rho = geo.radius * (geo.n - 2 * b - 1) / geo.n;
       const CrackMode mode = F.vars[q].state[b] == kFlatBrokeTension ? kTension : kShear;
       state.cracks.push_back(crack_event(P, state.clock, i, j, F.tag_a[q], F.tag_b[q], kFlatJoint,
-                                         mode, P.pos(i, 0) + g.rix - rho * g.ny,
-                                         P.pos(i, 1) + g.riy + rho * g.nx, crack_angle(g.nx, g.ny),
-                                         F.released[q] / n_broke));
+                                         mode, P.pos(i, 0) + g.rix - rho * g.f.ny,
+                                         P.pos(i, 1) + g.riy + rho * g.f.nx,
+                                         crack_angle(g.f.nx, g.f.ny), F.released[q] / n_broke));
     }
     F.released[q] = 0.0;
   }

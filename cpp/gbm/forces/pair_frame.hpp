@@ -30,6 +30,25 @@ inline PairFrame pair_frame(const Real* px, Index i, Index j) {
   return pair_frame(dx, dy, std::sqrt(dx * dx + dy * dy));
 }
 
+/// The contact point of a link on the centre line, mid-gap, x_c = x_i + (R_i + g/2) n̂, and its
+/// lever arms from both centres (smooth and flat joints; the crack log places their cracks).
+struct MidGapPoint {
+  PairFrame f;
+  Real rix, riy;  ///< m, x_c − x_i
+  Real rjx, rjy;  ///< m, x_c − x_j
+};
+
+inline MidGapPoint mid_gap_point(const Real* px, const Real* pr, Index i, Index j) {
+  MidGapPoint g;
+  g.f = pair_frame(px, i, j);
+  const Real ci = pr[i] + 0.5 * (g.f.d - pr[i] - pr[j]);
+  g.rix = ci * g.f.nx;
+  g.riy = ci * g.f.ny;
+  g.rjx = g.rix - g.f.dx;
+  g.rjy = g.riy - g.f.dy;
+  return g;
+}
+
 /// The same frame in Eigen vectors, n̂ = (x_j − x_i)/d by division: for the stability bound and
 /// the crack log, which are not in a hot loop. (It may differ from pair_frame's n̂ in the last
 /// bit; each caller keeps one form, so results are reproducible bit for bit.)

@@ -10,25 +10,6 @@
 
 namespace gbm {
 
-namespace {
-// Contact point on the centre line (as for bonds) and its lever arms from both centres.
-struct JointGeometry {
-  Real rix, riy;  ///< m, x_c − x_i
-  Real rjx, rjy;  ///< m, x_c − x_j
-};
-
-inline JointGeometry joint_geometry(const Real* px, const Real* pr, Index i, Index j) {
-  const PairFrame f = pair_frame(px, i, j);
-  const Real ci = pr[i] + 0.5 * (f.d - pr[i] - pr[j]);
-  JointGeometry g;
-  g.rix = ci * f.nx;
-  g.riy = ci * f.ny;
-  g.rjx = g.rix - f.dx;
-  g.rjy = g.riy - f.dy;
-  return g;
-}
-}  // namespace
-
 FamilyTotals smooth_joint_forces(const Model& model, State& state, Workspace& work, Real dt,
                                  int threads) {
   JointTable& J = state.joints;
@@ -52,7 +33,7 @@ FamilyTotals smooth_joint_forces(const Model& model, State& state, Workspace& wo
     const Index q1 = std::min(nj, (ch + 1) * kChunk);
     for (Index q = ch * kChunk; q < q1; ++q) {
       const Index i = J.i[q], j = J.j[q];
-      const JointGeometry g = joint_geometry(px, pr, i, j);
+      const MidGapPoint g = mid_gap_point(px, pr, i, j);
       // velocity of each body's material point at x_c: v + ω ẑ × r
       const Real dux = (pv[2 * j] - pw[j] * g.rjy) - (pv[2 * i] - pw[i] * g.riy);
       const Real duy = (pv[2 * j + 1] + pw[j] * g.rjx) - (pv[2 * i + 1] + pw[i] * g.rix);
@@ -96,7 +77,7 @@ void log_joint_cracks(State& state) {
   const ParticleState& P = state.particles;
   log_fresh_links(J, state.cracks, [&](Index q) {
     const Index i = J.i[q], j = J.j[q];
-    const JointGeometry g = joint_geometry(P.pos.data(), P.radius.data(), i, j);
+    const MidGapPoint g = mid_gap_point(P.pos.data(), P.radius.data(), i, j);
     const CrackMode mode = J.vars[q].state == kJointBrokeTension ? kTension : kShear;
     // the crack runs along the joint plane
     return crack_event(P, state.clock, i, j, J.tag_a[q], J.tag_b[q], kSmoothJoint, mode,

@@ -40,50 +40,37 @@ void refresh_bond_rows(State& state, Workspace& work) {
   build_adjacency(P.size(), B.i, B.j, B.adj_start, B.adj, work.grid.cursor);
 }
 
-void refresh_joint_rows(State& state, Workspace& work) {
-  // joints live as long as both particles
-  const ParticleState& P = state.particles;
-  JointTable& J = state.joints;
+namespace {
+/// A table whose links live as long as both particles (smooth and flat joints): drop the links
+/// of removed particles, refresh the others' rows from their tags, rebuild the adjacency.
+template <class Table>
+void refresh_persistent_rows(const ParticleState& P, Table& T, Workspace& work) {
   bool all_alive = true;
-  work.keep.assign(static_cast<std::size_t>(J.size()), 1);
-  for (Index q = 0; q < J.size(); ++q) {
-    if (P.contains(J.tag_a[q]) && P.contains(J.tag_b[q])) {
-      J.i[q] = P.rtag[J.tag_a[q]];
-      J.j[q] = P.rtag[J.tag_b[q]];
+  work.keep.assign(static_cast<std::size_t>(T.size()), 1);
+  for (Index q = 0; q < T.size(); ++q) {
+    if (P.contains(T.tag_a[q]) && P.contains(T.tag_b[q])) {
+      T.i[q] = P.rtag[T.tag_a[q]];
+      T.j[q] = P.rtag[T.tag_b[q]];
     } else {
       work.keep[q] = 0;
       all_alive = false;
     }
   }
   if (!all_alive) {
-    J.compact(work.keep);
-    J.sorted_keys = J.key;
-    std::sort(J.sorted_keys.begin(), J.sorted_keys.end());
+    T.compact(work.keep);
+    T.sorted_keys = T.key;
+    std::sort(T.sorted_keys.begin(), T.sorted_keys.end());
   }
-  build_adjacency(P.size(), J.i, J.j, J.adj_start, J.adj, work.grid.cursor);
+  build_adjacency(P.size(), T.i, T.j, T.adj_start, T.adj, work.grid.cursor);
+}
+}  // namespace
+
+void refresh_joint_rows(State& state, Workspace& work) {
+  refresh_persistent_rows(state.particles, state.joints, work);
 }
 
 void refresh_flat_joint_rows(State& state, Workspace& work) {
-  // flat joints live as long as both particles
-  const ParticleState& P = state.particles;
-  FlatJointTable& F = state.flat_joints;
-  bool all_alive = true;
-  work.keep.assign(static_cast<std::size_t>(F.size()), 1);
-  for (Index q = 0; q < F.size(); ++q) {
-    if (P.contains(F.tag_a[q]) && P.contains(F.tag_b[q])) {
-      F.i[q] = P.rtag[F.tag_a[q]];
-      F.j[q] = P.rtag[F.tag_b[q]];
-    } else {
-      work.keep[q] = 0;
-      all_alive = false;
-    }
-  }
-  if (!all_alive) {
-    F.compact(work.keep);
-    F.sorted_keys = F.key;
-    std::sort(F.sorted_keys.begin(), F.sorted_keys.end());
-  }
-  build_adjacency(P.size(), F.i, F.j, F.adj_start, F.adj, work.grid.cursor);
+  refresh_persistent_rows(state.particles, state.flat_joints, work);
 }
 
 }  // namespace gbm

@@ -95,7 +95,7 @@ struct FlatJointUpdate {
   Real fn = 0.0;           ///< N, resultant normal force on b, compression +
   Real fs = 0.0;           ///< N, resultant shear force on b along t̂
   Real moment = 0.0;       ///< N·m, resultant moment M̃ on b about the contact point
-  Real strain = 0.0;       ///< J, strain energy after the update (PFC eq. 25)
+  Real strain = 0.0;       ///< J, strain energy after the update (PFC eq. 25; 0 untracked)
   Real dissipated = 0.0;   ///< J, slip energy of the update
   Real released = 0.0;     ///< J, strain energy lost by the elements that broke
   std::uint8_t broke = 0;  ///< bit e set: element e's bond broke in this update
@@ -106,10 +106,11 @@ struct FlatJointEvaluator {
   /// One step of the joint: gap g_s = g0 + d − d0 at the centre (m, open +: from the distance,
   /// so it does not drift as an integrated gap would), shear increment
   /// dus (m, motion of b relative to a along t̂ at the contact point), rotation increment
-  /// dtheta (rad), thickness t (m). `v` is updated in place.
+  /// dtheta (rad), thickness t (m). `v` is updated in place. `track`: compute u.strain (the
+  /// lab tests leave energy tracking off, and the step then skips it).
   static inline FlatJointUpdate update(Real gap, Real dus, Real dtheta, FlatJointVars& v,
                                        const FlatJointParams& p, const FlatJointGeometry& geo,
-                                       Real thickness) {
+                                       Real thickness, bool track = true) {
     FlatJointUpdate u;
     const int n = geo.n;
     const Real half = geo.radius / n;                                 // r̄, element half-length
@@ -171,7 +172,7 @@ struct FlatJointEvaluator {
       u.fn -= ft;
       u.fs += v.fs[e];
       u.moment += rho * ft + mb;
-      u.strain += energy(ft, v.fs[e], mb, p, area, inertia);
+      if (track) u.strain += energy(ft, v.fs[e], mb, p, area, inertia);
     }
     return u;
   }

@@ -44,6 +44,26 @@ def link_factors(factors: Mapping[str, ArrayLike] | None, n: int) -> dict[str, n
     return out
 
 
+def pair_tags(tags_a: ArrayLike, tags_b: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """The two (L,) tag arrays of L links, checked 1-D and equally long."""
+    a, b = tag_array("tags_a", tags_a), tag_array("tags_b", tags_b)
+    if a.shape != b.shape or a.ndim != 1:
+        raise ValueError(f"tags_a {a.shape} and tags_b {b.shape} must be 1-D and equally long")
+    return a, b
+
+
+def bonded_states(bonded: ArrayLike | None, default: bool, n: int, what: str) -> np.ndarray:
+    """(n,) uint8 start states, 1 bonded and 0 not: `default` for all, or `bonded`'s n bools."""
+    if bonded is None:
+        return np.full(n, 1 if default else 0, dtype=np.uint8)
+    flags = np.asarray(bonded)
+    if flags.shape != (n,) or flags.dtype != np.bool_:
+        raise ValueError(
+            f"bonded must be {n} bools (one per {what}), got shape {flags.shape} of {flags.dtype}"
+        )
+    return flags.astype(np.uint8)
+
+
 class LinkTables:
     """Bond and joint methods of gbmpp.engine.Simulation (a base class of it)."""
 
@@ -60,14 +80,9 @@ class LinkTables:
         """Install parallel bonds between the tag pairs; they start unloaded. ``factors``, if
         given, maps ``tension``, ``cohesion`` and ``stiffness`` to (B,) per-bond multipliers of
         pb_ten, pb_coh and of both pb_kn and pb_ks (property scatter). Returns the count."""
-        a, b = tag_array("tags_a", tags_a), tag_array("tags_b", tags_b)
-        if a.shape != b.shape or a.ndim != 1:
-            raise ValueError(f"tags_a {a.shape} and tags_b {b.shape} must be 1-D and equally long")
-        radii = self.radii
-        r_a = radii[self._core.rows_of(a.tolist())]
-        r_b = radii[self._core.rows_of(b.tolist())]
+        a, b = pair_tags(tags_a, tags_b)
         f = link_factors(factors, len(a))
-        kn, ks = bond.stiffness(r_a, r_b)
+        kn, ks = self._stiffness(bond, a, b)
         per_bond = [
             np.full(len(a), float(v))
             for v in (np.tan(np.radians(bond.pb_fa)), bond.pb_rmul, bond.pb_mcf)
@@ -93,9 +108,7 @@ class LinkTables:
         it starts bonded (sj_state 3) or unbonded (0) in place of ``joint.bonded``. ``factors``, if
         given, maps ``tension``, ``cohesion`` and ``stiffness`` to (J,) per-joint multipliers of
         sj_ten, sj_coh and of both sj_kn and sj_ks (property scatter). Returns the count."""
-        a, b = tag_array("tags_a", tags_a), tag_array("tags_b", tags_b)
-        if a.shape != b.shape or a.ndim != 1:
-            raise ValueError(f"tags_a {a.shape} and tags_b {b.shape} must be 1-D and equally long")
+        a, b = pair_tags(tags_a, tags_b)
         nrm = float_array("normals", normals)
         if nrm.shape == (2,):
             nrm = np.tile(nrm, (len(a), 1))
@@ -103,10 +116,7 @@ class LinkTables:
             raise ValueError(f"normals must have shape ({len(a)}, 2) or (2,), got {nrm.shape}")
         n = len(a)
         f = link_factors(factors, n)
-        radii = self.radii
-        kn, ks = joint.stiffness(
-            radii[self._core.rows_of(a.tolist())], radii[self._core.rows_of(b.tolist())]
-        )
+        kn, ks = self._stiffness(joint, a, b)
 
         def column(v: float) -> np.ndarray:
             return np.full(n, float(v))
@@ -122,16 +132,7 @@ class LinkTables:
             column(np.tan(np.radians(joint.sj_fa))),
             column(joint.sj_rmul),
         ]
-        if bonded is None:
-            state = np.full(n, 1 if joint.bonded else 0, dtype=np.uint8)
-        else:
-            flags = np.asarray(bonded)
-            if flags.shape != (n,) or flags.dtype != np.bool_:
-                raise ValueError(
-                    f"bonded must be {n} bools (one per joint), got shape "
-                    f"{flags.shape} of {flags.dtype}"
-                )
-            state = flags.astype(np.uint8)
+        state = bonded_states(bonded, joint.bonded, n, "joint")
         self._core.add_smooth_joints(a, b, *per_joint, np.ascontiguousarray(nrm), state)
         return n
 
@@ -148,25 +149,11 @@ class LinkTables:
         (F,) bools, if given, says per joint whether its elements start bonded in place of
         ``joint.bonded``. ``factors`` as for add_parallel_bonds (fj_ten, fj_coh; fj_kn and
         fj_ks). A pair holds one link: not also a bond or smooth joint. Returns the count."""
-        a, b = tag_array("tags_a", tags_a), tag_array("tags_b", tags_b)
-        if a.shape != b.shape or a.ndim != 1:
-            raise ValueError(f"tags_a {a.shape} and tags_b {b.shape} must be 1-D and equally long")
+        a, b = pair_tags(tags_a, tags_b)
         n = len(a)
         f = link_factors(factors, n)
-        radii = self.radii
-        kn, ks = joint.stiffness(
-            radii[self._core.rows_of(a.tolist())], radii[self._core.rows_of(b.tolist())]
-        )
-        if bonded is None:
-            state = np.full(n, 1 if joint.bonded else 0, dtype=np.uint8)
-        else:
-            flags = np.asarray(bonded)
-            if flags.shape != (n,) or flags.dtype != np.bool_:
-                raise ValueError(
-                    f"bonded must be {n} bools (one per flat joint), got shape "
-                    f"{flags.shape} of {flags.dtype}"
-                )
-            state = flags.astype(np.uint8)
+        kn, ks = self._stiffness(joint, a, b)
+        state = bonded_states(bonded, joint.bonded, n, "flat joint")
 
         def column(v: float) -> np.ndarray:
             return np.full(n, float(v))
@@ -203,6 +190,15 @@ class LinkTables:
         slip flag, and each joint's parameters in PFC's names (sj_kn, sj_ks [Pa/m], sj_fric,
         tan_sj_da, sj_ten, sj_coh [Pa], tan_sj_fa)."""
         return dict(self._core.joints())
+
+    def _stiffness(
+        self, link: ParallelBond | SmoothJoint | FlatJoint, a: np.ndarray, b: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(k_n, k_s) per link [Pa/m] for the links between tags a and b."""
+        radii = self.radii
+        return link.stiffness(
+            radii[self._core.rows_of(a.tolist())], radii[self._core.rows_of(b.tolist())]
+        )
 
     def bond_contacts(self, bond: ParallelBond, gap: float = 0.0) -> int:
         """Bond every pair with gap below ``gap`` [m] (PFC ``bond gap``); returns the count."""
