@@ -8,6 +8,8 @@ import numpy as np
 from matplotlib.path import Path
 
 DISC_SIDES = 720  # a disc outline as a regular 720-gon: area short by 1.3e-5 relative
+# a vertex this far inside a clip edge (relative to the outline's size) needs no clipping there
+CLEAR_INSIDE = 1e-9
 
 
 def polygon_area(poly: np.ndarray) -> float:
@@ -17,12 +19,26 @@ def polygon_area(poly: np.ndarray) -> float:
 
 
 def clip_convex(poly: np.ndarray, clip: np.ndarray) -> np.ndarray:
-    """Sutherland–Hodgman: the part of `poly` inside the convex counter-clockwise `clip`."""
+    """Sutherland–Hodgman: the part of `poly` inside the convex counter-clockwise `clip`.
+
+    Only the clip edges that some vertex of `poly` is not clearly inside of are applied (for a
+    grain inside a 720-gon, none or a few): an edge every vertex is inside of by more than
+    CLEAR_INSIDE of the clip's size leaves every later polygon unchanged, since the later
+    vertices lie on segments between earlier ones, and round-off moves them by ~1e-16 of the size.
+    So the result is the full algorithm's, bit for bit."""
+    a_all = clip
+    edge_all = np.roll(clip, -1, axis=0) - clip  # (m, 2)
+    size = float(np.max(np.ptp(clip, axis=0)))
+    # (m, k) the side test of every vertex against every edge, > 0: inside
+    side_all = edge_all[:, None, 0] * (poly[None, :, 1] - a_all[:, None, 1]) - edge_all[
+        :, None, 1
+    ] * (poly[None, :, 0] - a_all[:, None, 0])
+    reach = np.any(side_all <= CLEAR_INSIDE * size * np.hypot(*edge_all.T)[:, None], axis=1)
     out = poly
-    for a, b in zip(clip, np.roll(clip, -1, axis=0), strict=True):
+    for e in np.flatnonzero(reach):
         if len(out) == 0:
             break
-        edge = b - a
+        a, edge = a_all[e], edge_all[e]
         side = edge[0] * (out[:, 1] - a[1]) - edge[1] * (out[:, 0] - a[0])  # > 0: inside
         nxt = np.roll(out, -1, axis=0)
         side_n = np.roll(side, -1)
@@ -71,13 +87,18 @@ class Outline:
 
 def containing_polygon(points: np.ndarray, polygons: list[np.ndarray]) -> np.ndarray:
     """(n,) index of the polygon containing each point, −1 for none, the first one for points on
-    a shared edge (checked in polygon order)."""
+    a shared edge (checked in polygon order). Each polygon tests the points of its bounding box,
+    found by bisection in the points sorted by x: O(n log n + polygons × (log n + box))."""
     owner = np.full(len(points), -1, dtype=np.int64)
+    by_x = np.argsort(points[:, 0], kind="stable")
+    xs = points[by_x, 0]
     for g, poly in enumerate(polygons):
         lo, hi = poly.min(axis=0), poly.max(axis=0)
-        cand = np.flatnonzero(
-            (owner < 0) & np.all(points >= lo, axis=1) & np.all(points <= hi, axis=1)
+        band = np.sort(
+            by_x[np.searchsorted(xs, lo[0], "left") : np.searchsorted(xs, hi[0], "right")]
         )
+        y = points[band, 1]
+        cand = band[(owner[band] < 0) & (y >= lo[1]) & (y <= hi[1])]
         if len(cand):
             inside = Path(poly).contains_points(points[cand])
             owner[cand[inside]] = g

@@ -363,21 +363,19 @@ def _match_fractions(
 
 
 def _clip_segment(p: np.ndarray, q: np.ndarray, outline: Outline) -> np.ndarray | None:
-    """The part of segment pq inside the convex outline, or None."""
-    t0, t1 = 0.0, 1.0
-    v = outline.vertices
-    for a, b in zip(v, np.roll(v, -1, axis=0), strict=True):
-        e = b - a
-        fp = e[0] * (p[1] - a[1]) - e[1] * (p[0] - a[0])
-        fq = e[0] * (q[1] - a[1]) - e[1] * (q[0] - a[0])
-        if fp < 0 and fq < 0:
-            return None
-        if fp < 0 or fq < 0:
-            t = fp / (fp - fq)
-            if fp < 0:
-                t0 = max(t0, t)
-            else:
-                t1 = min(t1, t)
+    """The part of segment pq inside the convex outline, or None (Cyrus–Beck, every edge at
+    once: max and min are exact, so the order of the edges does not matter)."""
+    a = outline.vertices
+    e = np.roll(a, -1, axis=0) - a  # (m, 2)
+    fp = e[:, 0] * (p[1] - a[:, 1]) - e[:, 1] * (p[0] - a[:, 0])  # (m,) < 0: p outside
+    fq = e[:, 0] * (q[1] - a[:, 1]) - e[:, 1] * (q[0] - a[:, 0])
+    if np.any((fp < 0) & (fq < 0)):
+        return None
+    cut = (fp < 0) | (fq < 0)
+    t = fp[cut] / (fp[cut] - fq[cut])
+    enters = fp[cut] < 0
+    t0 = max(0.0, float(np.max(t[enters], initial=0.0)))
+    t1 = min(1.0, float(np.min(t[~enters], initial=1.0)))
     if t1 - t0 <= 1e-12:
         return None
     return np.array([p + (q - p) * t0, p + (q - p) * t1])
