@@ -1,5 +1,6 @@
-"""Genesis time of a Lac du Bonnet specimen (default 50 × 100 mm, R_min = 0.27 mm): wall time
-of each stage and the genesis figures (porosity, stress, floaters, fractions)."""
+"""Genesis time of a Lac du Bonnet specimen (default 50 × 100 mm at the preset's R_min; --shape
+disc for a Brazilian disc): wall time, packing steps and the genesis figures (porosity, stress,
+floaters, fractions)."""
 
 from __future__ import annotations
 
@@ -22,14 +23,18 @@ def main() -> None:
     ap.add_argument("--height", type=float, default=0.10)
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--threads", type=int, default=None)
+    ap.add_argument("--shape", choices=["rectangle", "disc"], default="rectangle")
+    ap.add_argument("--diameter", type=float, default=0.05, help="of a disc (m)")
     args = ap.parse_args()
     print(header())
     for seed in args.seeds:
         t0 = time.perf_counter()
         spec = make_specimen(
             rocks.ldb_granite(),
+            shape=args.shape,
             width=args.width,
             height=args.height,
+            diameter=args.diameter,
             seed=seed,
             threads=args.threads,
         )

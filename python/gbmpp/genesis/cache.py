@@ -22,7 +22,7 @@ from gbmpp.genesis.packing import Packing, pack_box
 from gbmpp.rocks import Rock
 
 # bump when pack_box changes what it computes: old files are then never read
-PACKING_VERSION = 1
+PACKING_VERSION = 2  # 2: stress-stage relaxations capped at 4,000 steps
 
 
 def packing_key(radii: np.ndarray, **inputs: Any) -> str:

@@ -21,6 +21,10 @@ from gbmpp.engine import MAX_THREADS, Simulation
 from gbmpp.util.validate import integer
 
 CHUNK = 250  # steps between equilibrium checks
+# steps at most per relaxation while the stress is brought down: 20,000 discs rarely reach the
+# force ratio 1e-3 in 10,000 steps above a few MPa, and the next radius reduction disturbs them
+# again; the bonded specimen is relaxed to 1e-4 afterwards (docs/theory.md, "Fine packing")
+STRESS_RELAX_STEPS = 16 * CHUNK
 MIN_CONTACTS = 3  # a disc with fewer is a floater (PFC convention)
 
 
@@ -329,7 +333,7 @@ def pack_box(
             grow *= 2.0
         r *= 1.0 + step
         sim.set_radii(r)
-        relax(min(1e-2, stress_tolerance / 30), 40 * CHUNK)  # 1e-3 for the default 3 %
+        relax(min(1e-2, stress_tolerance / 30), STRESS_RELAX_STEPS)  # 1e-3 for the default 3 %
     stages["stress"] = relax.steps - sum(stages.values())
     # 3. floaters: wedge each into its cage (moved and grown to touch three neighbours); the few
     #    that cannot be wedged (against a wall, no fitting cage) are left. This is the last step
