@@ -79,3 +79,24 @@ def test_wedge_is_tangent_to_discs_and_walls():
     )
     assert ok[0] and rho[0] == pytest.approx(9 / 16, rel=1e-12)
     np.testing.assert_allclose(p[0], [1.5, 9 / 16], rtol=1e-12)
+
+
+def test_a_stress_not_reached_is_reported():
+    # a band no packing meets (1e-9 of σ0): the 60 reductions end outside it, and the packing
+    # is returned with a warning that names the stress and the band, not silently
+    w = h = 0.004  # m: ~60 discs, so the 60 capped relaxations take a few seconds
+    radii = uniform_radii(w * h, 0.16, R_MIN, R_MAX, np.random.default_rng(3))
+    with pytest.warns(UserWarning, match=r"not within 1e-07 % of isotropic_stress = 1e\+05 Pa"):
+        p = pack_box(
+            w,
+            h,
+            radii,
+            seed=3,
+            emod=62e9,
+            kratio=2.5,
+            density=2650.0,
+            isotropic_stress=SIGMA0,
+            stress_tolerance=1e-9,
+            threads=1,
+        )
+    assert abs(np.mean(p.stress) / SIGMA0 - 1) >= 1e-9

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import itertools
 import os
+import warnings
 from dataclasses import dataclass
 from typing import Any
 
@@ -335,6 +336,14 @@ def pack_box(
         sim.set_radii(r)
         relax(min(1e-2, stress_tolerance / 30), STRESS_RELAX_STEPS)  # 1e-3 for the default 3 %
     stages["stress"] = relax.steps - sum(stages.values())
+    sigma = float(np.mean(_wall_stress(sim, width, height)))
+    if abs(sigma / isotropic_stress - 1) >= stress_tolerance:  # 60 reductions did not settle it
+        warnings.warn(
+            f"{label} (seed {seed}): the mean wall stress is {sigma:.4g} Pa after 60 radius "
+            f"reductions, not within {100 * stress_tolerance:.3g} % of isotropic_stress = "
+            f"{isotropic_stress:.4g} Pa; the packing is kept (its stress is in the summary)",
+            stacklevel=2,
+        )
     # 3. floaters: wedge each into its cage (moved and grown to touch three neighbours); the few
     #    that cannot be wedged (against a wall, no fitting cage) are left. This is the last step
     #    before bonding: relaxing a near-jamming packing afterwards turns other discs into
