@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from matplotlib.path import Path
 
-from gbmpp.genesis.geometry import Outline, clip_convex, containing_polygon
+from gbmpp.genesis.geometry import Outline, clip_convex, clip_edge, containing_polygon
 from gbmpp.genesis.grains import _clip_segment
 
 OUTLINES = [Outline.disc(0.05), Outline.rectangle(0.05, 0.10)]
@@ -21,16 +21,7 @@ def full_clip(poly: np.ndarray, clip: np.ndarray) -> np.ndarray:
     for a, b in zip(clip, np.roll(clip, -1, axis=0), strict=True):
         if len(out) == 0:
             break
-        edge = b - a
-        side = edge[0] * (out[:, 1] - a[1]) - edge[1] * (out[:, 0] - a[0])
-        nxt, side_n = np.roll(out, -1, axis=0), np.roll(side, -1)
-        kept = []
-        for p, q, sp, sq in zip(out, nxt, side, side_n, strict=True):
-            if sp >= 0:
-                kept.append(p)
-            if (sp >= 0) != (sq >= 0):
-                kept.append(p + (q - p) * (sp / (sp - sq)))
-        out = np.array(kept) if kept else np.zeros((0, 2))
+        out = clip_edge(out, a, b - a)
     return out
 
 

@@ -18,6 +18,21 @@ def polygon_area(poly: np.ndarray) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
+def clip_edge(poly: np.ndarray, a: np.ndarray, edge: np.ndarray) -> np.ndarray:
+    """One Sutherland–Hodgman step: the part of `poly` (k, 2) left of the line through `a` along
+    `edge` (the inside of a counter-clockwise outline's edge)."""
+    side = edge[0] * (poly[:, 1] - a[1]) - edge[1] * (poly[:, 0] - a[0])  # > 0: inside
+    nxt = np.roll(poly, -1, axis=0)
+    side_n = np.roll(side, -1)
+    kept = []
+    for p, q, sp, sq in zip(poly, nxt, side, side_n, strict=True):
+        if sp >= 0:
+            kept.append(p)
+        if (sp >= 0) != (sq >= 0):
+            kept.append(p + (q - p) * (sp / (sp - sq)))
+    return np.array(kept) if kept else np.zeros((0, 2))
+
+
 def clip_convex(poly: np.ndarray, clip: np.ndarray) -> np.ndarray:
     """Sutherland–Hodgman: the part of `poly` inside the convex counter-clockwise `clip`.
 
@@ -25,30 +40,19 @@ def clip_convex(poly: np.ndarray, clip: np.ndarray) -> np.ndarray:
     grain inside a 720-gon, none or a few): an edge every vertex is inside of by more than
     CLEAR_INSIDE of the clip's size leaves every later polygon unchanged, since the later
     vertices lie on segments between earlier ones, and round-off moves them by ~1e-16 of the size.
-    So the result is the full algorithm's, bit for bit."""
-    a_all = clip
-    edge_all = np.roll(clip, -1, axis=0) - clip  # (m, 2)
+    So the result is that of clip_edge over every edge, bit for bit."""
+    edges = np.roll(clip, -1, axis=0) - clip  # (m, 2)
     size = float(np.max(np.ptp(clip, axis=0)))
     # (m, k) the side test of every vertex against every edge, > 0: inside
-    side_all = edge_all[:, None, 0] * (poly[None, :, 1] - a_all[:, None, 1]) - edge_all[
-        :, None, 1
-    ] * (poly[None, :, 0] - a_all[:, None, 0])
-    reach = np.any(side_all <= CLEAR_INSIDE * size * np.hypot(*edge_all.T)[:, None], axis=1)
+    side = edges[:, None, 0] * (poly[None, :, 1] - clip[:, None, 1]) - edges[:, None, 1] * (
+        poly[None, :, 0] - clip[:, None, 0]
+    )
+    reach = np.any(side <= CLEAR_INSIDE * size * np.hypot(*edges.T)[:, None], axis=1)
     out = poly
     for e in np.flatnonzero(reach):
         if len(out) == 0:
             break
-        a, edge = a_all[e], edge_all[e]
-        side = edge[0] * (out[:, 1] - a[1]) - edge[1] * (out[:, 0] - a[0])  # > 0: inside
-        nxt = np.roll(out, -1, axis=0)
-        side_n = np.roll(side, -1)
-        kept = []
-        for p, q, sp, sq in zip(out, nxt, side, side_n, strict=True):
-            if sp >= 0:
-                kept.append(p)
-            if (sp >= 0) != (sq >= 0):
-                kept.append(p + (q - p) * (sp / (sp - sq)))
-        out = np.array(kept) if kept else np.zeros((0, 2))
+        out = clip_edge(out, clip[e], edges[e])
     return out
 
 
@@ -94,9 +98,8 @@ def containing_polygon(points: np.ndarray, polygons: list[np.ndarray]) -> np.nda
     xs = points[by_x, 0]
     for g, poly in enumerate(polygons):
         lo, hi = poly.min(axis=0), poly.max(axis=0)
-        band = np.sort(
-            by_x[np.searchsorted(xs, lo[0], "left") : np.searchsorted(xs, hi[0], "right")]
-        )
+        # any order: a point's test and its owner do not depend on the others
+        band = by_x[np.searchsorted(xs, lo[0], "left") : np.searchsorted(xs, hi[0], "right")]
         y = points[band, 1]
         cand = band[(owner[band] < 0) & (y >= lo[1]) & (y <= hi[1])]
         if len(cand):

@@ -374,8 +374,8 @@ def _clip_segment(p: np.ndarray, q: np.ndarray, outline: Outline) -> np.ndarray 
     cut = (fp < 0) | (fq < 0)
     t = fp[cut] / (fp[cut] - fq[cut])
     enters = fp[cut] < 0
-    t0 = max(0.0, float(np.max(t[enters], initial=0.0)))
-    t1 = min(1.0, float(np.min(t[~enters], initial=1.0)))
+    t0 = float(np.max(t[enters], initial=0.0))
+    t1 = float(np.min(t[~enters], initial=1.0))
     if t1 - t0 <= 1e-12:
         return None
     return np.array([p + (q - p) * t0, p + (q - p) * t1])

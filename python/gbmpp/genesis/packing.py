@@ -27,6 +27,7 @@ CHUNK = 250  # steps between equilibrium checks
 # again; the bonded specimen is relaxed to 1e-4 afterwards (docs/theory.md, "Fine packing")
 STRESS_RELAX_STEPS = 16 * CHUNK
 MIN_CONTACTS = 3  # a disc with fewer is a floater (PFC convention)
+STRESS_REDUCTIONS = 60  # radius reductions at most to bring the stress into its band
 
 
 def check_threads(threads: object) -> None:
@@ -322,7 +323,7 @@ def pack_box(
     #    took 100,000 steps without settling on 10,000 discs.
     relax(1e-4, 40 * CHUNK)
     grow = 0.5 * isotropic_stress / (2.0 * emod)
-    for _ in range(60):
+    for _ in range(STRESS_REDUCTIONS):
         sigma = float(np.mean(_wall_stress(sim, width, height)))
         if abs(sigma / isotropic_stress - 1) < stress_tolerance:
             break
@@ -337,10 +338,11 @@ def pack_box(
         relax(min(1e-2, stress_tolerance / 30), STRESS_RELAX_STEPS)  # 1e-3 for the default 3 %
     stages["stress"] = relax.steps - sum(stages.values())
     sigma = float(np.mean(_wall_stress(sim, width, height)))
-    if abs(sigma / isotropic_stress - 1) >= stress_tolerance:  # 60 reductions did not settle it
+    if abs(sigma / isotropic_stress - 1) >= stress_tolerance:  # the reductions did not settle it
         warnings.warn(
-            f"{label} (seed {seed}): the mean wall stress is {sigma:.4g} Pa after 60 radius "
-            f"reductions, not within {100 * stress_tolerance:.3g} % of isotropic_stress = "
+            f"{label} (seed {seed}): the mean wall stress is {sigma:.4g} Pa after "
+            f"{STRESS_REDUCTIONS} radius reductions, not within {100 * stress_tolerance:.3g} % "
+            "of isotropic_stress = "
             f"{isotropic_stress:.4g} Pa; the packing is kept (its stress is in the summary)",
             stacklevel=2,
         )
