@@ -395,6 +395,11 @@ def test_example_files_read_and_rise_in_h():
         assert not set(validation.seeds) & set(load_sweep(calibration).seeds), calibration.name
     rate = load_sweep(examples / "ldb-rate.toml")
     assert set(rate.seeds) <= set(validation.seeds)  # the same specimens at half the rate
+    for rung in (0.5, 0.25):  # bench/RESULTS.md's rate ladder: the same specimens again
+        ladder = load_sweep(examples / f"ldb-rate-{rung}.toml")
+        assert set(ladder.seeds) <= set(validation.seeds) and ladder.tests == ["ucs"]
+        assert ladder.params["ucs"] == {"strain_rate": rung}
+        assert ladder.size == {"width": 0.05, "height": 0.1}
     from gbmpp.studies.targets import load_spec
 
     spec = load_spec(examples / "ldb-targets.toml")
