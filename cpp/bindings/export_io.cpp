@@ -19,7 +19,8 @@ const char* const kEnginePrefix = "engine/";
 
 namespace gbm_py {
 
-gbm::io::FileContents to_contents(const py::dict& datasets, const py::dict& attributes) {
+gbm::io::FileContents to_contents(const py::dict& datasets, const py::dict& attributes,
+                                  const py::dict& dataset_attributes) {
   gbm::io::FileContents c;
   for (auto item : datasets) {
     const auto name = item.first.cast<std::string>();
@@ -44,11 +45,19 @@ gbm::io::FileContents to_contents(const py::dict& datasets, const py::dict& attr
   }
   for (auto item : attributes)
     c.attributes[item.first.cast<std::string>()] = item.second.cast<std::string>();
+  for (auto item : dataset_attributes) {
+    const auto name = item.first.cast<std::string>();
+    const auto found = c.datasets.find(name);
+    if (found == c.datasets.end())
+      gbm::fail_input("dataset_attributes names ", name, ", which is not among the datasets");
+    for (auto a : item.second.cast<py::dict>())
+      found->second.attributes[a.first.cast<std::string>()] = a.second.cast<std::string>();
+  }
   return c;
 }
 
-py::tuple to_python(const gbm::io::FileContents& c, const std::string& skip) {
-  py::dict datasets, attributes;
+py::tuple to_python(const gbm::io::FileContents& c, const std::string& skip, bool per_dataset) {
+  py::dict datasets, attributes, dataset_attributes;
   for (auto& [name, d] : c.datasets) {
     if (!skip.empty() && name.compare(0, skip.size(), skip) == 0) continue;
     std::vector<py::ssize_t> shape(d.shape.begin(), d.shape.end());
@@ -63,7 +72,15 @@ py::tuple to_python(const gbm::io::FileContents& c, const std::string& skip) {
     }
   }
   for (auto& [k, v] : c.attributes) attributes[py::str(k)] = v;
-  return py::make_tuple(datasets, attributes);
+  if (!per_dataset) return py::make_tuple(datasets, attributes);
+  for (auto& [name, d] : c.datasets) {
+    if (d.attributes.empty() || (!skip.empty() && name.compare(0, skip.size(), skip) == 0))
+      continue;
+    py::dict a;
+    for (auto& [k, v] : d.attributes) a[py::str(k)] = v;
+    dataset_attributes[py::str(name)] = a;
+  }
+  return py::make_tuple(datasets, attributes, dataset_attributes);
 }
 
 }  // namespace gbm_py
@@ -71,13 +88,17 @@ py::tuple to_python(const gbm::io::FileContents& c, const std::string& skip) {
 void gbm_py::export_io(py::module_& m) {
   m.def(
       "h5_write",
-      [](const std::string& path, const py::dict& datasets, const py::dict& attributes) {
-        const gbm::io::FileContents c = gbm_py::to_contents(datasets, attributes);
+      [](const std::string& path, const py::dict& datasets, const py::dict& attributes,
+         const py::dict& dataset_attributes) {
+        const gbm::io::FileContents c =
+            gbm_py::to_contents(datasets, attributes, dataset_attributes);
         py::gil_scoped_release release;
         gbm::io::write_file(path, c);
       },
       py::arg("path"), py::arg("datasets"), py::arg("attributes"),
-      "Write datasets {'group/name': array} and root string attributes (atomically).");
+      py::arg("dataset_attributes") = py::dict(),
+      "Write datasets {'group/name': array}, root string attributes and string attributes per "
+      "dataset {'group/name': {name: str}} (atomically).");
   m.def(
       "h5_read",
       [](const std::string& path) {
@@ -86,9 +107,11 @@ void gbm_py::export_io(py::module_& m) {
           py::gil_scoped_release release;
           c = gbm::io::read_file(path);
         }
-        return gbm_py::to_python(c);
+        return gbm_py::to_python(c, "", true);
       },
-      py::arg("path"), "Read every dataset and root string attribute: (datasets, attributes).");
+      py::arg("path"),
+      "Read every dataset, root string attribute and dataset attribute: (datasets, attributes, "
+      "dataset_attributes).");
   m.def(
       "checkpoint_write",
       [](const std::string& path, const gbm::Simulation& sim, const py::dict& datasets,

@@ -24,7 +24,7 @@ from gbmpp.engine import (
     has_openmp,
 )
 from gbmpp.genesis import Specimen, make_specimen
-from gbmpp.io import TestResult, load_specimen, save_specimen
+from gbmpp.io import LoadedResult, TestResult, load, load_specimen, save_specimen
 from gbmpp.protocols import Control, Interrupted, biaxial, brazilian, ucs
 from gbmpp.rocks import GrainSize, LinearContact, LinkScatter, Mineral, Rock, Scatter
 
@@ -40,6 +40,7 @@ __all__ = [
     "JointState",
     "LinearContact",
     "LinkScatter",
+    "LoadedResult",
     "Mineral",
     "ParallelBond",
     "Rock",
@@ -53,6 +54,7 @@ __all__ = [
     "biaxial",
     "brazilian",
     "has_openmp",
+    "load",
     "load_specimen",
     "make_specimen",
     "rocks",

@@ -1,4 +1,5 @@
-// HDF5 files: round trip of float and integer datasets and string attributes; clear errors.
+// HDF5 files: round trip of float and integer datasets and string attributes (root and per
+// dataset); clear errors.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -14,6 +15,8 @@ TEST(Hdf5File, RoundTripIsExact) {
   io::Dataset a;
   a.shape = {3, 2};
   a.f64 = {1.0, -2.5, 3.25, 1e-300, 4.0, 5.0};
+  a.attributes["units"] = "Pa";
+  a.attributes["note"] = "";  // an empty string survives too
   io::Dataset b;
   b.is_int = true;
   b.shape = {4};
@@ -30,6 +33,8 @@ TEST(Hdf5File, RoundTripIsExact) {
   ASSERT_EQ(r.datasets.size(), 3u);
   EXPECT_EQ(r.datasets.at("history/a").shape, a.shape);
   EXPECT_EQ(r.datasets.at("history/a").f64, a.f64);
+  EXPECT_EQ(r.datasets.at("history/a").attributes, a.attributes);
+  EXPECT_TRUE(r.datasets.at("cracks/tag").attributes.empty());
   EXPECT_TRUE(r.datasets.at("cracks/tag").is_int);
   EXPECT_EQ(r.datasets.at("cracks/tag").i64, b.i64);
   EXPECT_EQ(r.datasets.at("cracks/none").shape, std::vector<std::size_t>{0});

@@ -25,6 +25,12 @@ void check(herr_t status, const std::string& what, const std::string& path) {
   if (status < 0) fail_input("HDF5 file ", path, ": could not ", what);
 }
 
+// String attributes of one object (the root or a dataset); other types are skipped.
+struct AttributeVisit {
+  std::map<std::string, std::string>* out;
+  std::string error;
+};
+
 struct Visit {
   FileContents* out;
   std::string path;
@@ -32,6 +38,7 @@ struct Visit {
 };
 
 herr_t read_dataset(hid_t root, const char* name, Visit* v);
+herr_t visit_attribute(hid_t loc, const char* name, const H5A_info_t*, void* data);
 
 // The HDF5 C library calls this: no C++ exception may cross it (bad_alloc for a damaged file
 // that declares a huge dataset is turned into an error message).
@@ -89,12 +96,18 @@ herr_t read_dataset(hid_t root, const char* name, Visit* v) {
     v->error = std::string("cannot read dataset ") + name + " (truncated or damaged?)";
     return -1;
   }
+  AttributeVisit av{&d.attributes, {}};
+  if (H5Aiterate2(ds.id, H5_INDEX_NAME, H5_ITER_INC, nullptr, visit_attribute, &av) < 0) {
+    v->error = std::string("dataset ") + name + ": " +
+               (av.error.empty() ? std::string("cannot read its attributes") : av.error);
+    return -1;
+  }
   v->out->datasets[name] = std::move(d);
   return 0;
 }
 
 herr_t visit_attribute(hid_t loc, const char* name, const H5A_info_t*, void* data) {
-  auto* v = static_cast<Visit*>(data);
+  auto* v = static_cast<AttributeVisit*>(data);
   Handle attr{H5Aopen(loc, name, H5P_DEFAULT), H5Aclose};
   Handle type{H5Aget_type(attr.id), H5Tclose};
   if (H5Tget_class(type.id) != H5T_STRING) return 0;
@@ -107,8 +120,21 @@ herr_t visit_attribute(hid_t loc, const char* name, const H5A_info_t*, void* dat
     return -1;
   }
   while (!value.empty() && value.back() == '\0') value.pop_back();
-  v->out->attributes[name] = value;
+  (*v->out)[name] = value;
   return 0;
+}
+
+void write_attributes(hid_t loc, const std::map<std::string, std::string>& attributes,
+                      const std::string& path) {
+  for (const auto& [name, value] : attributes) {
+    Handle type{H5Tcopy(H5T_C_S1), H5Tclose};
+    H5Tset_size(type.id, value.size() + 1);
+    Handle space{H5Screate(H5S_SCALAR), H5Sclose};
+    Handle attr{H5Acreate2(loc, name.c_str(), type.id, space.id, H5P_DEFAULT, H5P_DEFAULT),
+                H5Aclose};
+    check(attr.id < 0 ? -1 : H5Awrite(attr.id, type.id, value.c_str()), "write attribute " + name,
+          path);
+  }
 }
 }  // namespace
 
@@ -139,16 +165,9 @@ void write_file(const std::string& path, const FileContents& contents) {
                 : H5Dwrite(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, d.f64.data());
         check(st, "write dataset " + name, path);
       }
+      write_attributes(ds.id, d.attributes, path);
     }
-    for (const auto& [name, value] : contents.attributes) {
-      Handle type{H5Tcopy(H5T_C_S1), H5Tclose};
-      H5Tset_size(type.id, value.size() + 1);
-      Handle space{H5Screate(H5S_SCALAR), H5Sclose};
-      Handle attr{H5Acreate2(file.id, name.c_str(), type.id, space.id, H5P_DEFAULT, H5P_DEFAULT),
-                  H5Aclose};
-      check(attr.id < 0 ? -1 : H5Awrite(attr.id, type.id, value.c_str()), "write attribute " + name,
-            path);
-    }
+    write_attributes(file.id, contents.attributes, path);
     check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), "flush", path);
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) fail_input("cannot move ", tmp, " to ", path);
@@ -167,8 +186,10 @@ FileContents read_file(const std::string& path) {
   Visit v{&out, path, {}};
   if (H5Ovisit(file.id, H5_INDEX_NAME, H5_ITER_INC, visit_dataset, &v) < 0)
     fail_input("HDF5 file ", path, ": ", v.error.empty() ? "cannot list its contents" : v.error);
-  if (H5Aiterate2(file.id, H5_INDEX_NAME, H5_ITER_INC, nullptr, visit_attribute, &v) < 0)
-    fail_input("HDF5 file ", path, ": ", v.error.empty() ? "cannot read its attributes" : v.error);
+  AttributeVisit av{&out.attributes, {}};
+  if (H5Aiterate2(file.id, H5_INDEX_NAME, H5_ITER_INC, nullptr, visit_attribute, &av) < 0)
+    fail_input("HDF5 file ", path, ": ",
+               av.error.empty() ? "cannot read its attributes" : av.error);
   return out;
 }
 

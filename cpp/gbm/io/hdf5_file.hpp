@@ -1,5 +1,6 @@
 // Plain HDF5 files through the C library: named 1-D or 2-D datasets of float64 or int64 under
-// groups ("history/axial_stress"), and string attributes on the root. Written to a temporary
+// groups ("history/axial_stress"), string attributes on the root and on each dataset (its
+// "units", the convention xarray and netCDF readers show). Written to a temporary
 // file and renamed, so an interrupted write never damages an existing file.
 #pragma once
 
@@ -16,6 +17,7 @@ struct Dataset {
   std::vector<double> f64;        ///< used when !is_int
   std::vector<std::int64_t> i64;  ///< used when is_int
   bool is_int = false;
+  std::map<std::string, std::string> attributes;  ///< string attributes of the dataset
 };
 
 struct FileContents {
@@ -27,8 +29,9 @@ struct FileContents {
 /// path on failure.
 void write_file(const std::string& path, const FileContents& contents);
 
-/// Read every dataset and root string attribute of `path`. Throws InputError naming the path if
-/// it is missing, not HDF5, truncated or holds a dataset of another type.
+/// Read every dataset (with its string attributes) and root string attribute of `path`. Throws
+/// InputError naming the path if it is missing, not HDF5, truncated or holds a dataset of another
+/// type.
 FileContents read_file(const std::string& path);
 
 }  // namespace gbm::io

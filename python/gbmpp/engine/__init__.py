@@ -5,7 +5,7 @@
 ``read_h5`` are the plain HDF5 files of the engine's writer.
 """
 
-from gbmpp.engine.files import read_h5, write_h5
+from gbmpp.engine.files import read_h5, read_h5_annotated, write_h5
 from gbmpp.engine.links import FlatJoint, ParallelBond, SmoothJoint
 from gbmpp.engine.simulation import (
     MAX_STEPS,
@@ -41,5 +41,6 @@ __all__ = [
     "SmoothJoint",
     "has_openmp",
     "read_h5",
+    "read_h5_annotated",
     "write_h5",
 ]

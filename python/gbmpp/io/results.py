@@ -16,7 +16,14 @@ import numpy as np
 from gbmpp.engine import read_h5, write_h5
 from gbmpp.genesis import Specimen
 from gbmpp.io import vtk
+from gbmpp.io.columns import CRACK_INTEGERS, HISTORY_INTEGERS, units
 from gbmpp.io.legacy import upgrade_history, upgrade_summary
+from gbmpp.io.specimen_record import (
+    SpecimenRecord,
+    outline_attributes,
+    read_specimen_record,
+    specimen_datasets,
+)
 from gbmpp.viz.report import plot_report
 
 
@@ -40,7 +47,8 @@ class TestResult:
     summary: dict[str, Any]
     history: dict[str, np.ndarray]
     cracks: dict[str, np.ndarray]
-    specimen: Specimen | None = None  # the specimen it ran on
+    # the specimen it ran on; a loaded result: its record (grains, discs) when results.h5 has it
+    specimen: Specimen | SpecimenRecord | None = None
     warnings: list[str] = field(default_factory=list)
     snapshots: list[tuple[float, dict[str, np.ndarray]]] = field(default_factory=list)
 
@@ -68,24 +76,24 @@ class TestResult:
         return out
 
     def write_h5(self, path: str | Path) -> Path:
-        """results.h5 through the engine's HDF5 writer: history/*, cracks/*, specimen/* and the
-        summary as a JSON string attribute; written to a temporary file, then renamed."""
+        """results.h5 through the engine's HDF5 writer: history/*, cracks/*, specimen/* (each
+        dataset with its ``units`` attribute; counts as int64) and the summary as a JSON string
+        attribute; written to a temporary file, then renamed."""
         data: dict[str, np.ndarray] = {}
-        data.update({f"history/{k}": np.asarray(v) for k, v in self.history.items()})
-        data.update({f"cracks/{k}": np.asarray(v) for k, v in self.cracks.items()})
-        if self.specimen is not None:
-            sim = self.specimen.sim
-            data.update(
-                {
-                    "specimen/positions": np.array(sim.positions),
-                    "specimen/radii": np.array(sim.radii),
-                    "specimen/tags": np.array(sim.tags),
-                    "specimen/grains": np.array(sim.grains),
-                    "specimen/minerals": np.array(sim.minerals),
-                }
-            )
+        data.update(
+            {f"history/{k}": _typed(k, v, HISTORY_INTEGERS) for k, v in self.history.items()}
+        )
+        data.update({f"cracks/{k}": _typed(k, v, CRACK_INTEGERS) for k, v in self.cracks.items()})
         attrs = {"summary": json.dumps(_jsonable(self.summary)), "format": "gbmpp results 1"}
-        return write_h5(path, data, attrs)
+        if isinstance(self.specimen, Specimen):
+            data.update(specimen_datasets(self.specimen))
+            attrs.update(outline_attributes(self.specimen))
+        per_dataset = {}
+        for name in data:
+            unit = units(*name.split("/", 1))
+            if unit:
+                per_dataset[name] = {"units": unit}
+        return write_h5(path, data, attrs, per_dataset)
 
     @classmethod
     def read_h5(cls, path: str | Path) -> TestResult:
@@ -96,26 +104,56 @@ class TestResult:
         history = {k.split("/", 1)[1]: v for k, v in data.items() if k.startswith("history/")}
         cracks = {k.split("/", 1)[1]: v for k, v in data.items() if k.startswith("cracks/")}
         history = upgrade_history(history)
-        return cls(upgrade_summary(json.loads(attrs["summary"]), history), history, cracks)
+        summary = upgrade_summary(json.loads(attrs["summary"]), history)
+        return cls(summary, history, cracks, read_specimen_record(data, attrs, summary))
 
     @classmethod
     def load(cls, out: str | Path) -> TestResult:
-        """Read what `save` wrote (no specimen: the report's crack map has no grains then)."""
+        """Read what `save` wrote: summary.json, and the history, cracks and specimen record of
+        results.h5 (exact, counts as integers); history.csv and cracks.csv (10 digits) when
+        results.h5 is missing or damaged, which the result's warnings then say."""
         out = Path(out)
         try:
             summary = json.loads((out / "summary.json").read_text())
-            history = _read_csv(out / "history.csv")
-            cracks = _read_csv(out / "cracks.csv")
         except FileNotFoundError as err:
             raise ValueError(
                 f"{out} is not a gbmpp test output: {err.filename} is missing"
             ) from None
         except (json.JSONDecodeError, ValueError) as err:
             raise ValueError(f"{out} holds a damaged result file: {err}") from None
+        h5 = out / "results.h5"
+        note = f"{h5.name} is missing: read history.csv and cracks.csv (10 digits)"
+        if h5.exists():
+            try:
+                res = cls.read_h5(h5)
+            except ValueError as err:
+                note = f"{h5.name} is unreadable ({err}): read history.csv and cracks.csv"
+            else:
+                summary = upgrade_summary(summary, res.history)
+                _check_summary(summary, out / "summary.json")
+                return cls(summary, res.history, res.cracks, res.specimen)
+        try:
+            history = _read_csv(out / "history.csv")
+            cracks = _read_csv(out / "cracks.csv")
+        except FileNotFoundError as err:
+            raise ValueError(
+                f"{out} is not a gbmpp test output: {err.filename} is missing"
+            ) from None
+        except ValueError as err:
+            raise ValueError(f"{out} holds a damaged result file: {err}") from None
         history = upgrade_history(history)
         summary = upgrade_summary(summary, history)
         _check_summary(summary, out / "summary.json")
-        return cls(summary, history, cracks)
+        return cls(summary, history, cracks, warnings=[note])
+
+
+def _typed(name: str, values: Any, integers: frozenset[str]) -> np.ndarray:
+    """A column as results.h5 stores it: a count as int64 (exact: counts are whole numbers),
+    anything else as it is."""
+    a = np.asarray(values)
+    if name in integers and a.dtype.kind == "f" and np.all(np.isfinite(a) & (a == np.round(a))):
+        return a.astype(np.int64)
+    return a
 
 
 def _check_summary(summary: Any, path: Path) -> None:

@@ -11,7 +11,8 @@ from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
 
 from gbmpp.engine import CrackFamily, CrackMode
-from gbmpp.genesis import Specimen
+from gbmpp.genesis import Outline
+from gbmpp.rocks import Rock
 
 # what each link family is in a grain-based specimen
 LINK_LABELS = {
@@ -21,13 +22,43 @@ LINK_LABELS = {
 }
 
 
+class Grains(Protocol):
+    """What the crack map reads of a specimen's grains."""
+
+    @property
+    def polygons(self) -> list[np.ndarray]: ...  # G (k, 2) vertex arrays, m
+
+    @property
+    def mineral(self) -> np.ndarray: ...  # (G,) mineral index
+
+
+class DrawnSpecimen(Protocol):
+    """What the crack map reads of a specimen (a Specimen, or a loaded result's record)."""
+
+    @property
+    def rock(self) -> Rock: ...
+
+    @property
+    def outline(self) -> Outline: ...
+
+    @property
+    def grains(self) -> Grains: ...
+
+
 class Result(Protocol):
     """What a report reads of a test result (gbmpp.io.results.TestResult is one)."""
 
-    summary: dict[str, Any]
-    history: dict[str, np.ndarray]
-    cracks: dict[str, np.ndarray]
-    specimen: Specimen | None
+    @property
+    def summary(self) -> dict[str, Any]: ...
+
+    @property
+    def history(self) -> dict[str, np.ndarray]: ...
+
+    @property
+    def cracks(self) -> dict[str, np.ndarray]: ...
+
+    @property
+    def specimen(self) -> DrawnSpecimen | None: ...
 
 
 def plot_report(res: Result, path: str | Path, dpi: int = 150) -> Path:

@@ -1,0 +1,134 @@
+"""gbmpp.load(dir): pandas frames with their types, xarray with units, the specimen's grains
+from results.h5, the CSV fallback, and units on every results.h5 dataset."""
+
+from __future__ import annotations
+
+import re
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from conftest import small_rock
+from matplotlib.collections import PolyCollection
+
+import gbmpp
+from gbmpp.engine import CrackFamily, CrackMode, read_h5_annotated, write_h5
+from gbmpp.genesis.specimen import make_specimen
+from gbmpp.io.columns import CRACK_UNITS, HISTORY_UNITS, SPECIMEN_UNITS
+from gbmpp.protocols import ucs
+
+DOCS = Path(__file__).resolve().parents[2] / "docs" / "vocabulary.md"
+
+
+@pytest.fixture(scope="module")
+def saved(tmp_path_factory):
+    spec = make_specimen(small_rock(), width=0.02, height=0.04, seed=3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # a coarse, fast test: its numerics notes do not matter
+        res = ucs(spec, strain_rate=4.0)
+    out = tmp_path_factory.mktemp("ucs")
+    res.save(out, report=False)
+    return res, out
+
+
+def test_frames_keep_values_and_types(saved):
+    res, out = saved
+    got = gbmpp.load(out)
+    assert isinstance(got.history, pd.DataFrame) and len(got.history) == len(res.history["step"])
+    for name, values in res.history.items():  # exact: read from results.h5, not the CSV
+        np.testing.assert_array_equal(got.history[name].to_numpy(), values)
+    assert got.history["step"].dtype == np.int64 and got.history["cracks"].dtype == np.int64
+    assert got.history["axial_stress"].dtype == np.float64
+    assert got.cracks["tag_a"].dtype == np.int64 and len(got.cracks) == res.summary["cracks"] > 0
+    # family and mode: categoricals by the enums' names, the same cracks as the codes
+    assert isinstance(got.cracks["family"].dtype, pd.CategoricalDtype)
+    assert list(got.cracks["mode"].cat.categories) == [m.name for m in CrackMode]
+    for family in CrackFamily:
+        n = int(np.count_nonzero(res.cracks["family"] == family))
+        assert int((got.cracks["family"] == family.name).sum()) == n
+    assert got.summary == gbmpp.TestResult.load(out).summary and got.warnings == []
+
+
+def test_specimen_record_holds_the_grains(saved):
+    res, out = saved
+    rec = gbmpp.load(out).specimen
+    assert rec is not None and rec.grains.n_grains == res.specimen.n_grains
+    for a, b in zip(rec.grains.polygons, res.specimen.grains.polygons, strict=True):
+        np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(rec.grains.mineral, res.specimen.grains.mineral)
+    np.testing.assert_array_equal(rec.particle_grain, res.specimen.sim.grains)
+    assert rec.outline.kind == "rectangle" and rec.outline.width == res.specimen.outline.width
+    assert rec.rock == res.specimen.rock  # the full rock, from the summary's rock_parameters
+    fig = gbmpp.load(out).figure()  # the report's crack map over the stored grains
+    crack_map = fig.axes[3]
+    polys = [c for c in crack_map.collections if isinstance(c, PolyCollection)]
+    assert len(polys) == 1 and len(polys[0].get_paths()) == rec.grains.n_grains
+
+
+def test_xarray_has_coordinates_and_units(saved):
+    res, out = saved
+    ds = gbmpp.load(out).to_xarray()
+    assert list(ds.sizes) == ["step"] and ds.sizes["step"] == len(res.history["step"])
+    assert {"axial_strain", "time"} <= set(ds.coords)
+    assert ds["axial_stress"].attrs["units"] == "Pa" and ds["time"].attrs["units"] == "s"
+    np.testing.assert_array_equal(ds["axial_stress"].values, res.history["axial_stress"])
+    assert ds.attrs["test"] == "ucs" and ds.attrs["seed"] == 3
+    twice = gbmpp.load(out)
+    twice.history.loc[1, "step"] = twice.history.loc[0, "step"]  # a repeated step: numbered rows
+    assert list(twice.to_xarray().sizes) == ["sample"]
+
+
+def test_every_dataset_carries_its_unit(saved):
+    _, out = saved
+    data, attrs, per_dataset = read_h5_annotated(out / "results.h5")
+    tables = {"history": HISTORY_UNITS, "cracks": CRACK_UNITS, "specimen": SPECIMEN_UNITS}
+    for name in data:
+        group, column = name.split("/", 1)
+        assert per_dataset[name] == {"units": tables[group][column]}, name
+    assert attrs["outline_kind"] == "rectangle"
+    with pytest.raises(ValueError, match="not among the datasets"):
+        write_h5(out / "x.h5", {"a/b": np.zeros(2)}, {}, {"a/c": {"units": "m"}})
+
+
+def test_csv_fallback_when_results_h5_is_gone_or_damaged(saved, tmp_path):
+    res, out = saved
+    for name in ("summary.json", "history.csv", "cracks.csv"):
+        (tmp_path / name).write_bytes((out / name).read_bytes())
+    got = gbmpp.load(tmp_path)  # no results.h5
+    assert got.specimen is None and "results.h5 is missing" in got.warnings[0]
+    assert got.history["step"].dtype == np.int64  # whole numbers in the CSV: integers again
+    np.testing.assert_allclose(got.history["axial_stress"], res.history["axial_stress"], rtol=1e-9)
+    (tmp_path / "results.h5").write_bytes((out / "results.h5").read_bytes()[:1500])
+    got = gbmpp.load(tmp_path)
+    assert "results.h5 is unreadable" in got.warnings[0] and len(got.cracks) == len(res.cracks["x"])
+    with pytest.raises(ValueError, match="not a gbmpp test output"):
+        gbmpp.load(tmp_path / "nowhere")
+
+
+def test_units_agree_with_the_vocabulary():
+    """docs/vocabulary.md's history and crack-log tables against io.columns ("–" is "1")."""
+    text = DOCS.read_text()
+
+    def table(title: str) -> dict[str, str]:
+        body = text.split(f"## {title}", 1)[1].split("\n## ", 1)[0]
+        out = {}
+        for line in body.splitlines():
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            if not line.startswith("| `") or len(cells) < 2:
+                continue
+            names = re.findall(r"`([a-z_<>]+)`", cells[0])
+            unit_cells = [u.strip() for u in cells[1].split(",")]
+            for k, name in enumerate(names):
+                unit = unit_cells[min(k, len(unit_cells) - 1)]
+                out[name] = "1" if unit in ("–", "") or "Crack" in unit else unit.split(" ")[0]
+        return out
+
+    history = table("A test's history")
+    assert history["cracks_<family>_<mode>"] == "1"
+    for name, unit in history.items():
+        if "<" not in name:
+            assert HISTORY_UNITS[name] == unit, name
+    for name, unit in table("Crack log").items():
+        assert CRACK_UNITS[name] == unit, name
