@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import warnings
 from pathlib import Path
 
@@ -137,3 +138,29 @@ def test_every_tests_summary_follows_the_schema(disc_result, biaxial_result):
     wrong = dict(biaxial_result.summary) | {"steps": -1}
     assert not validator.is_valid(wrong)
     assert not validator.is_valid(dict(biaxial_result.summary) | {"schema_version": 2})
+
+    # the keys that do not apply are null, the ones that do may not be
+    def as_saved(summary):  # summary.json writes NaN as null
+        return json.loads(json.dumps(summary).replace("NaN", "null"))
+
+    bts = as_saved(disc_result.summary)
+    assert bts["youngs_modulus_pa"] is None and bts["thresholds"]["E"] is None
+    assert not validator.is_valid(bts | {"tensile_strength_pa": None})
+    biax = as_saved(biaxial_result.summary)
+    assert biax["tensile_strength_pa"] is None and biax["specimen"]["diameter_m"] is None
+    assert not validator.is_valid(biax | {"youngs_modulus_pa": None})
+
+
+def test_every_test_has_the_same_keys(disc_result, biaxial_result):
+    """issue 22: one key set for every test's summary, and for its thresholds and specimen
+    tables (the UCS's from a short run to 0.1 % strain)."""
+    spec = make_specimen(small_rock(), width=0.02, height=0.04, seed=2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ucs_summary = ucs(spec, strain_rate=4.0, max_strain=1e-3).summary
+    summaries = [disc_result.summary, biaxial_result.summary, ucs_summary]
+    for table in (None, "thresholds", "specimen"):
+        keys = [list(s if table is None else s[table]) for s in summaries]
+        assert keys[0] == keys[1] == keys[2], table  # the same keys, in the same order
+    assert isinstance(ucs_summary["thresholds"]["peak_index"], int)
+    assert math.isnan(ucs_summary["tensile_strength_pa"]) and ucs_summary["confinement_pa"] == 0.0

@@ -96,7 +96,8 @@ class Thresholds:
         return float(getattr(self, PRIMARY["crack_damage"]))
 
     def as_dict(self) -> dict[str, float]:
-        return {k: float(v) for k, v in asdict(self).items()}
+        """Every value as a float, but the peak's sample index, an int."""
+        return {k: v if k == "peak_index" else float(v) for k, v in asdict(self).items()}
 
     def summary(self) -> dict[str, Any]:
         """The summary's keys for a compression test: the primary values and the table."""

@@ -24,6 +24,7 @@ from gbmpp.protocols.control import Control
 from gbmpp.protocols.loading import drive
 from gbmpp.protocols.platens import Loading
 from gbmpp.protocols.state import TestState
+from gbmpp.protocols.summary_keys import complete
 
 CONFINEMENT_TOLERANCE = 0.01  # σ3 held within 1 % while loading
 CONSOLIDATION_CHUNKS = 400  # at most this many chunks to reach σ1 = σ3 = confinement
@@ -166,7 +167,7 @@ def finish_biaxial(state: TestState, reason: str) -> TestResult:
             f"percentile) before peak (target {100 * CONFINEMENT_TOLERANCE:.0f} %)"
         )
     cracks = cracks_since(load)
-    summary = (
+    summary = complete(
         base_summary(state, cracks, reason, notes)
         | th.summary()
         | {
@@ -174,6 +175,8 @@ def finish_biaxial(state: TestState, reason: str) -> TestResult:
             "confinement_error_before_peak": held,
             "platen_imbalance_before_peak": imbalance(h, th.peak_index),
             "specimen": {"width_m": load.width0, "height_m": load.height0},
+            "interpretation": "2D (plane stress): E and ν are the specimen's in-plane moduli, "
+            "from the deviator σ1 − σ3",
         }
     )
     return TestResult(summary, h, cracks, spec, summary["warnings"], load.snapshots)

@@ -25,6 +25,7 @@ from gbmpp.protocols.control import Control
 from gbmpp.protocols.loading import drive
 from gbmpp.protocols.platens import Loading
 from gbmpp.protocols.state import TestState
+from gbmpp.protocols.summary_keys import complete
 
 
 def brazilian(
@@ -87,21 +88,27 @@ def finish_brazilian(state: TestState, reason: str) -> TestResult:
     for n in notes:
         warnings.warn(n, stacklevel=3)
     cracks = cracks_since(load)
-    summary = base_summary(state, cracks, reason, notes) | {
-        "tensile_strength_pa": float(h["axial_stress"][split]),
-        "peak_force_n": float(h["axial_stress"][split] * np.pi * diameter / 2 * spec.sim.thickness),
-        "peak_stress_pa": float(h["axial_stress"][split]),
-        # the history's maximum, past the split when the halves carried more
-        "max_stress_pa": float(h["axial_stress"][peak]),
-        "thresholds": {
-            "peak_stress": float(h["axial_stress"][split]),
-            "peak_index": split,
-            "max_stress": float(h["axial_stress"][peak]),
-            "max_index": peak,
-        },
-        "platen_imbalance_before_peak": imbalance(h, split),
-        "specimen": {"diameter_m": diameter},
-    }
+    summary = complete(
+        base_summary(state, cracks, reason, notes)
+        | {
+            "tensile_strength_pa": float(h["axial_stress"][split]),
+            "peak_force_n": float(
+                h["axial_stress"][split] * np.pi * diameter / 2 * spec.sim.thickness
+            ),
+            "peak_stress_pa": float(h["axial_stress"][split]),
+            # the history's maximum, past the split when the halves carried more
+            "max_stress_pa": float(h["axial_stress"][peak]),
+            "thresholds": {
+                "peak_stress": float(h["axial_stress"][split]),
+                "peak_index": split,
+                "max_stress": float(h["axial_stress"][peak]),
+                "max_index": peak,
+            },
+            "platen_imbalance_before_peak": imbalance(h, split),
+            "specimen": {"diameter_m": diameter},
+            "interpretation": "2D: σt = 2F/(πDt), the disc's splitting stress at its first failure",
+        }
+    )
     return TestResult(summary, h, cracks, spec, summary["warnings"], load.snapshots)
 
 

@@ -132,6 +132,7 @@ def base_summary(
         "gbmpp_version": __version__,
         "warnings": [*notes, *size_notes(spec)],
         "run": run_record(spec.sim.num_threads),
+        "numerics": {"timestep_safety": spec.sim.safety, "damping": spec.sim.damping},
     }
 
 

@@ -12,6 +12,7 @@ from gbmpp.protocols.common import base_summary, cracks_since
 from gbmpp.protocols.control import Control
 from gbmpp.protocols.registry import protocol
 from gbmpp.protocols.state import TestState
+from gbmpp.protocols.summary_keys import complete
 
 
 def resume(
@@ -38,8 +39,8 @@ def partial_result(state: TestState, reason: str = "interrupted") -> TestResult:
                 f"too short to analyse ({len(h['axial_stress'])} samples, stage "
                 f"{state.stage}): {err}"
             )
-            summary = base_summary(state, cracks, reason, [note]) | {
-                "peak_stress_pa": peak,
-                "thresholds": {"peak_stress": peak},
-            }
+            summary = complete(
+                base_summary(state, cracks, reason, [note])
+                | {"peak_stress_pa": peak, "thresholds": {"peak_stress": peak}}
+            )
             return TestResult(summary, h, cracks, state.spec, [note], load.snapshots)

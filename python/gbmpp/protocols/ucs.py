@@ -23,6 +23,7 @@ from gbmpp.protocols.control import Control
 from gbmpp.protocols.loading import drive
 from gbmpp.protocols.platens import Loading
 from gbmpp.protocols.state import TestState
+from gbmpp.protocols.summary_keys import complete
 
 # The loading defaults: the fastest setting of the run-time-against-error table within its
 # tolerance of a converged reference (bench/bench_ucs_error.py; the table, and what halving the
@@ -94,14 +95,14 @@ def finish_ucs(state: TestState, reason: str) -> TestResult:
     for n in notes:
         warnings.warn(n, stacklevel=3)
     cracks = cracks_since(load)
-    summary = (
+    summary = complete(
         base_summary(state, cracks, reason, notes)
         | th.summary()
         | {
+            "confinement_pa": 0.0,  # unconfined
             "platen_imbalance_before_peak": imbalance(h, th.peak_index),
             "specimen": {"width_m": load.width0, "height_m": load.height0},
             "interpretation": "2D (plane stress): E and ν are the specimen's in-plane moduli",
-            "numerics": {"timestep_safety": spec.sim.safety, "damping": spec.sim.damping},
         }
     )
     return TestResult(summary, h, cracks, spec, summary["warnings"], load.snapshots)

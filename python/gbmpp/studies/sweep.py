@@ -61,6 +61,14 @@ class Task:
             raise ValueError(f"test = {self.test!r} is not allowed: use one of {TESTS}")
 
 
+def _number(value: Any, otherwise: float) -> float:
+    """`value` when it is a finite number, else `otherwise` (a key that does not apply to the
+    test is NaN, or null in a summary.json read back)."""
+    if isinstance(value, int | float) and math.isfinite(value):
+        return float(value)
+    return otherwise
+
+
 def result_row(
     task: Task, summary: Mapping[str, Any], history: Mapping[str, np.ndarray]
 ) -> dict[str, Any]:
@@ -97,7 +105,7 @@ def result_row(
         "poisson_ratio_tangent50": th.get("nu_tangent50", math.nan),
         **{f"{k}_pa": th.get(k, math.nan) for k in THRESHOLD_STRESSES},
         "tensile_strength_pa": summary.get("tensile_strength_pa", math.nan),
-        "max_stress_pa": summary.get("max_stress_pa", summary["peak_stress_pa"]),
+        "max_stress_pa": _number(summary.get("max_stress_pa"), summary["peak_stress_pa"]),
         **{k: summary[k] for k in CRACK_COUNTS},
         **{
             f"cracks_at_peak_{f.name}": at_peak(*(f"cracks_{f.name}_{m.name}" for m in CrackMode))

@@ -97,7 +97,7 @@ def report_figure(res: Result) -> Figure:
         a.axhspan(lo / 1e6, hi / 1e6, color="0.9", zorder=0, label="elastic window")
     a.set_xlabel("strain [10⁻³]")
     a.set_ylabel("axial stress σ1 [MPa]")
-    if "E" in th:
+    if np.isfinite(th.get("E", np.nan)):  # a compression test (a Brazilian test's E is NaN)
         a.set_title(
             f"{s['rock']} {s['test']}: σc {th['peak_stress'] / 1e6:.1f} MPa, "
             f"E {th['E'] / 1e9:.1f} GPa, ν {th['nu']:.3f}",
