@@ -73,5 +73,6 @@ void export_links(SimulationClass& c);
 void export_run(SimulationClass& c);
 void export_models(py::module_& m);
 void export_io(py::module_& m);
+void export_build(py::module_& m);
 
 }  // namespace gbm_py

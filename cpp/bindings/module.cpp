@@ -24,4 +24,5 @@ PYBIND11_MODULE(_core, m) {
   gbm_py::export_run(c);
   gbm_py::export_models(m);
   gbm_py::export_io(m);
+  gbm_py::export_build(m);
 }

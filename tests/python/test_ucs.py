@@ -5,6 +5,7 @@ from __future__ import annotations
 import datetime
 import json
 import os
+import re
 import socket
 import subprocess
 import sys
@@ -103,6 +104,15 @@ def test_the_summary_records_its_inputs_and_its_run(result):
     run = s["run"]
     assert run["threads"] == result.specimen.sim.num_threads
     assert run["packages"]["numpy"] == np.__version__ and run["gbmpp_version"] == __version__
+    # the commit the engine was built from: a commit of this repository (when it is one)
+    commit = run["commit"].removesuffix("-dirty")
+    assert run["commit"] == "unknown" or re.fullmatch("[0-9a-f]{40}", commit)
+    root = Path(__file__).resolve().parents[2]
+    if commit != "unknown" and (root / ".git").exists():
+        kind = subprocess.run(
+            ["git", "-C", str(root), "cat-file", "-t", commit], capture_output=True, text=True
+        )
+        assert kind.stdout.strip() == "commit"
     finished = datetime.datetime.fromisoformat(run["finished_utc"])
     age = datetime.datetime.now(datetime.UTC) - finished
     assert datetime.timedelta(0) <= age < datetime.timedelta(hours=1)

@@ -10,6 +10,7 @@ from gbmpp.engine.links import FlatJoint, ParallelBond, SmoothJoint
 from gbmpp.engine.simulation import (
     MAX_STEPS,
     MAX_THREADS,
+    SOURCE_COMMIT,
     Simulation,
     SimulationError,
     has_openmp,
@@ -35,6 +36,7 @@ __all__ = [
     "count_cracks",
     "MAX_STEPS",
     "MAX_THREADS",
+    "SOURCE_COMMIT",
     "ParallelBond",
     "Simulation",
     "SimulationError",

@@ -13,12 +13,23 @@ from pathlib import Path
 import numpy as np
 
 from gbmpp import _core
-from gbmpp._core import SimulationError, has_openmp
+from gbmpp._core import SimulationError, has_openmp, source_commit
 from gbmpp.engine.convert import ArrayLike, as_column, as_vec2, real
 from gbmpp.engine.linking import LinkTables
 from gbmpp.util.validate import float_array, integer, tag_array
 
-__all__ = ["MAX_STEPS", "MAX_THREADS", "Simulation", "SimulationError", "has_openmp"]
+__all__ = [
+    "MAX_STEPS",
+    "MAX_THREADS",
+    "SOURCE_COMMIT",
+    "Simulation",
+    "SimulationError",
+    "has_openmp",
+]
+
+# the git commit the compiled engine was built from ("-dirty": with uncommitted changes;
+# "unknown": built without git)
+SOURCE_COMMIT: str = source_commit
 
 MAX_THREADS = 4096  # far beyond any machine this runs on: a larger count is a typo
 MAX_STEPS = 2**62  # the engine counts steps in 64 bits

@@ -11,6 +11,7 @@ import numpy as np
 
 from gbmpp._version import __version__
 from gbmpp.analysis.quasi_static import quasi_static
+from gbmpp.engine import SOURCE_COMMIT
 from gbmpp.engine.vocabulary import count_cracks
 from gbmpp.genesis import Specimen
 from gbmpp.io import TestResult
@@ -131,7 +132,7 @@ def base_summary(
         "wall_time_s": state.wall_time(),
         "gbmpp_version": __version__,
         "warnings": [*notes, *size_notes(spec)],
-        "run": run_record(spec.sim.num_threads),
+        "run": run_record(spec.sim.num_threads, SOURCE_COMMIT),
         "numerics": {"timestep_safety": spec.sim.safety, "damping": spec.sim.damping},
     }
 
