@@ -1,6 +1,6 @@
 """Command-line entry point ``gbmpp``: ``ucs``, ``brazilian``, ``biaxial``, ``specimen``,
-``resume``, ``report``, ``demo``, ``rock`` (gbmpp.cli.rock), ``sweep``, ``calibrate`` (the last
-two in gbmpp.cli.studies).
+``resume``, ``rerun`` (gbmpp.cli.rerun), ``report``, ``demo``, ``rock`` (gbmpp.cli.rock),
+``sweep``, ``calibrate`` (the last two in gbmpp.cli.studies).
 
 Errors in arguments or rock files print one clear line and exit with status 2 (usage) or 1
 (bad value, failed run); no traceback. A test checkpoints to OUT/checkpoint.h5 every
@@ -18,7 +18,7 @@ from pathlib import Path
 
 from gbmpp import rocks
 from gbmpp._version import __version__
-from gbmpp.cli import demo, lock, rock, studies
+from gbmpp.cli import demo, lock, rerun, rock, studies
 from gbmpp.cli.args import (
     Parser,
     add_specimen_args,
@@ -114,6 +114,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("dir", type=Path, help="the test's output directory")
     sub.add_parser("demo", help="the LdB granite UCS test (make demo)")
     studies.add_parsers(sub, thread_count)
+    rerun.add_parser(sub, thread_count)
     rock.add_parser(sub)
     return ap
 
@@ -168,6 +169,8 @@ def _run(args: argparse.Namespace) -> int:
     if args.command == "demo":
         demo.main([])
         return 0
+    if args.command == "rerun":
+        return _rerun(args)
     if args.command == "report":
         res = TestResult.load(args.dir)
         print(plot_report(res, args.dir / "report.png"))
@@ -188,6 +191,29 @@ def _run(args: argparse.Namespace) -> int:
         return _test_or_specimen(args)
     finally:
         lock.release(args.out)
+
+
+def _rerun(args: argparse.Namespace) -> int:
+    old = rerun.read_inputs(args.dir)  # refused before the new folder is touched
+    _claim_output(args.out, args.force, "rerun")
+    try:
+        spec = rerun.rebuild(old, args.threads, not args.quiet)
+        kw = rerun.rerun_args(args, old)
+        run = protocol(old["test"]).run
+        status = watch(
+            lambda c: run(spec, control=c, **kw), args.out, args.checkpoint_every, old["test"]
+        )
+    finally:
+        lock.release(args.out)
+    if status == 0:
+        new = json.loads((args.out / "summary.json").read_text())
+        differ = rerun.compare(old, new)
+        print(
+            f"the same results as {args.dir}"
+            if not differ
+            else f"differs from {args.dir} in: {', '.join(differ)}"
+        )
+    return status
 
 
 def _test_or_specimen(args: argparse.Namespace) -> int:

@@ -119,6 +119,14 @@ def base_summary(
         "protocol_arguments": dict(state.params),
         "seed": spec.seed,
         "grain_seed": spec.grain_seed,  # None: a specimen file from before it was recorded
+        # make_specimen's outline and grain method: with the rock and the seeds, the specimen
+        # again (gbmpp rerun)
+        "genesis": {
+            "shape": spec.outline.kind,
+            "width_m": spec.outline.width,
+            "height_m": spec.outline.height,
+            "grain_method": spec.grains.method,
+        },
         "n_particles": spec.n_particles,
         "n_grains": spec.n_grains,
         "n_bonds": spec.n_bonds,
