@@ -10,10 +10,12 @@ import socket
 import subprocess
 import sys
 import warnings
+import xml.etree.ElementTree as ET
 from pathlib import Path
 from types import SimpleNamespace
 
 import jsonschema
+import meshio
 import numpy as np
 import pytest
 from conftest import small_rock
@@ -21,6 +23,7 @@ from conftest import small_rock
 from gbmpp import cli
 from gbmpp._version import __version__
 from gbmpp.cli import lock
+from gbmpp.engine import CrackFamily
 from gbmpp.genesis.specimen import make_specimen
 from gbmpp.io.results import TestResult
 from gbmpp.protocols import ucs
@@ -159,17 +162,36 @@ def test_files_round_trip(result, tmp_path):
     (tmp_path / "text.h5").write_text("not hdf5")
     with pytest.raises(ValueError, match="is not an HDF5 file"):
         TestResult.read_h5(tmp_path / "text.h5")
-    # VTK: one snapshot past 5e-4 strain and one at the end, particles and links each
-    strains = (tmp_path / "vtk" / "strains.txt").read_text().split()
-    assert len(strains) == 4 and float(strains[1]) >= 5e-4
-    text = (tmp_path / "vtk" / "particles_000.vtk").read_text().splitlines()
+    # VTK (meshio reads it back): snapshots at strain 0, past 5e-4 and at the end, in a .pvd
+    vtk_dir = tmp_path / "vtk"
+    steps = ET.parse(vtk_dir / "snapshots.pvd").getroot().findall("Collection/DataSet")
+    strains = [float(d.get("timestep")) for d in steps]
+    assert len(steps) == 6 and strains[0] == strains[1] == 0.0 and strains[2] >= 5e-4
+    assert [d.get("file") for d in steps[:2]] == ["particles_000.vtu", "links_000.vtu"]
+    first = meshio.read(vtk_dir / "particles_000.vtu")
+    last = meshio.read(vtk_dir / "particles_002.vtu")
     n = result.specimen.n_particles
-    assert text[0].startswith("# vtk DataFile") and f"POINTS {n} double" in text
-    links = (tmp_path / "vtk" / "links_001.vtk").read_text()
-    b, j = result.specimen.sim.bonds(), result.specimen.sim.joints()
-    assert f"LINES {len(b['tag_a']) + len(j['tag_a'])} " in links
-    cracks = (tmp_path / "vtk" / "cracks.vtk").read_text()
-    assert f"POINTS {len(result.cracks['x'])} double" in cracks
+    assert len(first.points) == n and not np.any(first.point_data["displacement"])
+    # the discs follow the platens: top tenth against bottom tenth shortens by about ε_end·H
+    y, uy = first.points[:, 1], last.point_data["displacement"][:, 1]
+    top, bottom = y > np.quantile(y, 0.9), y < np.quantile(y, 0.1)
+    shortening = (uy[bottom].mean() - uy[top].mean()) / (y[top].mean() - y[bottom].mean())
+    assert shortening == pytest.approx(strains[-1], rel=0.25)
+    damage = last.point_data["damage"]
+    assert 0 < damage.mean() and damage.max() <= 1 and damage.min() >= 0
+    links = meshio.read(vtk_dir / "links_002.vtu")
+    family, intact = links.cell_data["family"][0], links.cell_data["intact"][0]
+    # every parallel bond ever broken is a broken line (the table drops failed bonds)
+    log = result.specimen.sim.cracks()
+    pb = CrackFamily.parallel_bond
+    assert np.count_nonzero((family == pb) & (intact == 0)) == np.count_nonzero(log["family"] == pb)
+    # damage is each disc's broken share of its links
+    ends = links.cells_dict["line"]
+    k = int(np.argmax(damage))
+    mine = np.any(ends == k, axis=1)
+    assert damage[k] == pytest.approx(np.mean(1 - intact[mine]), rel=1e-12)
+    cracks = meshio.read(vtk_dir / "cracks.vtu")
+    assert len(cracks.points) == len(result.cracks["x"])
 
 
 def test_bad_protocol_input(result):

@@ -62,15 +62,7 @@ class TestResult:
         _write_csv(out / "cracks.csv", self.cracks)
         self.write_h5(out / "results.h5")
         if self.snapshots:
-            vtk_dir = out / "vtk"
-            vtk_dir.mkdir(exist_ok=True)
-            for k, (_, snap) in enumerate(self.snapshots):
-                vtk.write_particles(vtk_dir / f"particles_{k:03d}.vtk", snap)
-                vtk.write_links(vtk_dir / f"links_{k:03d}.vtk", snap)
-            vtk.write_cracks(vtk_dir / "cracks.vtk", self.cracks)
-            (vtk_dir / "strains.txt").write_text(
-                "".join(f"{k:03d} {strain:.6e}\n" for k, (strain, _) in enumerate(self.snapshots))
-            )
+            write_vtk(out / "vtk", self.snapshots, self.cracks)
         if report:
             plot_report(self, out / "report.png")
         return out
@@ -145,6 +137,25 @@ class TestResult:
         summary = upgrade_summary(summary, history)
         _check_summary(summary, out / "summary.json")
         return cls(summary, history, cracks, warnings=[note])
+
+
+def write_vtk(
+    folder: Path,
+    snapshots: list[tuple[float, dict[str, np.ndarray]]],
+    cracks: dict[str, np.ndarray],
+) -> None:
+    """vtk/: particles_NNN.vtu and links_NNN.vtu per snapshot, cracks.vtu, and snapshots.pvd
+    (ParaView's time series: part 0 the particles, part 1 the links, time the axial strain)."""
+    folder.mkdir(exist_ok=True)
+    first = snapshots[0][1]
+    entries = []
+    for k, (strain, snap) in enumerate(snapshots):
+        particles, links = f"particles_{k:03d}.vtu", f"links_{k:03d}.vtu"
+        vtk.write_particles(folder / particles, snap, first)
+        vtk.write_links(folder / links, snap)
+        entries.append((strain, particles, links))
+    vtk.write_cracks(folder / "cracks.vtu", cracks)
+    vtk.write_collection(folder / "snapshots.pvd", entries)
 
 
 def _typed(name: str, values: Any, integers: frozenset[str]) -> np.ndarray:

@@ -1,97 +1,209 @@
-"""Legacy-VTK polydata files for ParaView: particles (radius, grain, mineral, velocity), links
-(parallel bonds and smooth joints as lines, with family and state) and crack events (points with
-family, mode, energy). ASCII, so any VTK reader takes them; one file per snapshot."""
+"""VTK XML files for ParaView (written by meshio, which also reads them back): per snapshot
+particles_NNN.vtu (vertices with radius, grain, mineral, velocity, force, displacement since the
+first snapshot, damage) and links_NNN.vtu (every bond and joint as a line between disc centres,
+the broken ones included, with family and state); cracks.vtu (the crack events); and
+snapshots.pvd, the collection ParaView opens as one time series, its time the axial strain.
+
+The first snapshot is the state when loading began (strain 0), so displacements count from it.
+"""
 
 from __future__ import annotations
 
+import xml.etree.ElementTree as ET
+from collections.abc import Sequence
 from pathlib import Path
 
+import meshio
 import numpy as np
 
-from gbmpp.engine import Simulation
+from gbmpp.engine import (
+    BondState,
+    CrackFamily,
+    CrackMode,
+    FlatElementState,
+    JointState,
+    Simulation,
+)
+
+# the links file's family codes (CrackFamily's: a link is what a crack breaks)
+LINK_FAMILIES = {f.name: int(f) for f in CrackFamily}
 
 
-def _header(title: str) -> list[str]:
-    return ["# vtk DataFile Version 3.0", title[:255], "ASCII", "DATASET POLYDATA"]
+def _xyz(xy: np.ndarray) -> np.ndarray:
+    """(n, 2) → (n, 3) with z = 0 (VTK points and vectors are 3D)."""
+    xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+    return np.column_stack([xy, np.zeros(len(xy))])
 
 
-def _points(xy: np.ndarray) -> list[str]:
-    out = [f"POINTS {len(xy)} double"]
-    out += [f"{x:.10g} {y:.10g} 0" for x, y in xy]
-    return out
+def _rows(tags: np.ndarray, wanted: np.ndarray) -> np.ndarray:
+    """Current rows of the particle tags `wanted` (tags (N,) in row order)."""
+    row = np.full(int(tags.max()) + 1 if len(tags) else 0, -1, dtype=np.int64)
+    row[tags] = np.arange(len(tags))
+    return row[np.asarray(wanted, dtype=np.int64)]
 
 
-def _scalars(name: str, values: np.ndarray, kind: str = "double") -> list[str]:
-    fmt = "{:.10g}" if kind == "double" else "{:d}"
-    return [
-        f"SCALARS {name} {kind} 1",
-        "LOOKUP_TABLE default",
-        *(fmt.format(v) for v in (values if kind == "double" else values.astype(int))),
-    ]
+def snapshot(sim: Simulation) -> dict[str, np.ndarray]:
+    """Copies of what the VTK files show, taken now: the discs, and every link as (row a, row b,
+    family, state, intact fraction): the tables' bonds and joints, and the parallel bonds the
+    crack log holds that the bond table no longer does (failed bonds leave it at the next list
+    rebuild). A flat joint's state is its number of bonded elements, its intact fraction that
+    over its element count."""
+    tags = np.array(sim.tags)
+    b, j, fj = sim.bonds(), sim.joints(), sim.flat_joints()
+    cracks = sim.cracks()
+    pb = cracks["family"] == CrackFamily.parallel_bond
+    in_table = set(zip(b["tag_a"].tolist(), b["tag_b"].tolist(), strict=True))
+    gone = np.array(
+        [
+            (a, c) not in in_table and (c, a) not in in_table
+            for a, c in zip(cracks["tag_a"][pb].tolist(), cracks["tag_b"][pb].tolist(), strict=True)
+        ],
+        dtype=bool,
+    )
+    broke_a, broke_b = cracks["tag_a"][pb][gone], cracks["tag_b"][pb][gone]
+    broke_state = np.where(
+        cracks["mode"][pb][gone] == CrackMode.tension,
+        int(BondState.broke_tension),
+        int(BondState.broke_shear),
+    )
+    n_el = np.asarray(fj["n_elements"], dtype=np.int64)
+    fj_bonded = np.sum(np.asarray(fj["element_state"]) == FlatElementState.bonded, axis=1)
+    return {
+        "step": np.array([sim.step], dtype=np.int64),
+        "tags": tags,
+        "positions": np.array(sim.positions),
+        "radii": np.array(sim.radii),
+        "velocities": np.array(sim.velocities),
+        "forces": np.array(sim.forces),
+        "grains": np.array(sim.grains),
+        "minerals": np.array(sim.minerals),
+        "link_a": _rows(tags, np.concatenate([b["tag_a"], broke_a, j["tag_a"], fj["tag_a"]])),
+        "link_b": _rows(tags, np.concatenate([b["tag_b"], broke_b, j["tag_b"], fj["tag_b"]])),
+        "link_family": np.concatenate(
+            [
+                np.full(len(b["tag_a"]) + len(broke_a), LINK_FAMILIES["parallel_bond"]),
+                np.full(len(j["tag_a"]), LINK_FAMILIES["smooth_joint"]),
+                np.full(len(fj["tag_a"]), LINK_FAMILIES["flat_joint"]),
+            ]
+        ).astype(np.int64),
+        "link_state": np.concatenate([b["state"], broke_state, j["state"], fj_bonded]).astype(
+            np.int64
+        ),
+        "link_intact": np.concatenate(
+            [
+                (np.asarray(b["state"]) == BondState.bonded).astype(float),
+                np.zeros(len(broke_a)),
+                (np.asarray(j["state"]) == JointState.bonded).astype(float),
+                fj_bonded / np.maximum(n_el, 1),
+            ]
+        ),
+    }
 
 
-def write_particles(path: str | Path, snap: dict[str, np.ndarray]) -> Path:
-    """snap: positions (N, 2), radii, velocities (N, 2), grain, mineral."""
+def upgrade_snapshot(snap: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """A snapshot of a checkpoint written before this layout (bond_*, joint_* columns; no tags,
+    forces or step) in the current one: rows as tags, forces 0, the tables' links only."""
+    if "link_a" in snap:
+        return snap
+    n = len(snap["radii"])
+    bonds, joints = len(snap["bond_a"]), len(snap["joint_a"])
+    return {
+        "step": np.array([-1], dtype=np.int64),
+        "tags": np.arange(n, dtype=np.int64),
+        "positions": snap["positions"],
+        "radii": snap["radii"],
+        "velocities": snap["velocities"],
+        "forces": np.zeros((n, 2)),
+        "grains": snap["grains"],
+        "minerals": snap["minerals"],
+        "link_a": np.concatenate([snap["bond_a"], snap["joint_a"]]).astype(np.int64),
+        "link_b": np.concatenate([snap["bond_b"], snap["joint_b"]]).astype(np.int64),
+        "link_family": np.repeat(
+            [LINK_FAMILIES["parallel_bond"], LINK_FAMILIES["smooth_joint"]], [bonds, joints]
+        ).astype(np.int64),
+        "link_state": np.concatenate([snap["bond_state"], snap["joint_state"]]).astype(np.int64),
+        "link_intact": np.concatenate(
+            [snap["bond_state"] == BondState.bonded, snap["joint_state"] == JointState.bonded]
+        ).astype(float),
+    }
+
+
+def damage(snap: dict[str, np.ndarray]) -> np.ndarray:
+    """(N,) the fraction of each disc's links that are broken (a flat joint by its elements;
+    an unbonded smooth joint counts as broken); 0 for a disc without links."""
+    n = len(snap["radii"])
+    a, b, intact = snap["link_a"], snap["link_b"], snap["link_intact"]
+    links = np.bincount(a, minlength=n) + np.bincount(b, minlength=n)
+    broken = np.bincount(a, 1 - intact, minlength=n) + np.bincount(b, 1 - intact, minlength=n)
+    return np.divide(broken, links, out=np.zeros(n), where=links > 0)
+
+
+def write_particles(
+    path: str | Path, snap: dict[str, np.ndarray], first: dict[str, np.ndarray]
+) -> Path:
+    """The discs of `snap`; displacement = position − its position in `first` (by tag)."""
     xy = snap["positions"]
-    n = len(xy)
-    lines = _header("gbmpp particles") + _points(xy)
-    lines += [f"VERTICES {n} {2 * n}", *(f"1 {k}" for k in range(n))]
-    lines += [f"POINT_DATA {n}"]
-    lines += _scalars("radius", snap["radii"])
-    lines += _scalars("grains", snap["grains"], "int")
-    lines += _scalars("minerals", snap["minerals"], "int")
-    v = snap["velocities"]
-    lines += ["VECTORS velocity double", *(f"{a:.10g} {b:.10g} 0" for a, b in v)]
-    Path(path).write_text("\n".join(lines) + "\n")
+    moved = xy - first["positions"][_rows(first["tags"], snap["tags"])]
+    mesh = meshio.Mesh(
+        _xyz(xy),
+        [("vertex", np.arange(len(xy), dtype=np.int64)[:, None])],
+        point_data={
+            "radius": snap["radii"],
+            "grain": snap["grains"].astype(np.int32),
+            "mineral": snap["minerals"].astype(np.int32),
+            "velocity": _xyz(snap["velocities"]),
+            "force": _xyz(snap["forces"]),
+            "displacement": _xyz(moved),
+            "damage": damage(snap),
+        },
+    )
+    mesh.write(path)
     return Path(path)
 
 
 def write_links(path: str | Path, snap: dict[str, np.ndarray]) -> Path:
-    """Bonds and joints as lines between particle centres: cell data family (0 bond, 1 joint)
-    and state (PFC pb_state / sj_state codes)."""
-    xy = snap["positions"]
-    a = np.concatenate([snap["bond_a"], snap["joint_a"]]).astype(int)
-    b = np.concatenate([snap["bond_b"], snap["joint_b"]]).astype(int)
-    family = np.concatenate([np.zeros(len(snap["bond_a"])), np.ones(len(snap["joint_a"]))])
-    state = np.concatenate([snap["bond_state"], snap["joint_state"]])
-    lines = _header("gbmpp bonds and joints") + _points(xy)
-    lines += [f"LINES {len(a)} {3 * len(a)}", *(f"2 {i} {j}" for i, j in zip(a, b, strict=True))]
-    lines += [f"CELL_DATA {len(a)}"]
-    lines += _scalars("family", family, "int") + _scalars("state", state, "int")
-    Path(path).write_text("\n".join(lines) + "\n")
+    """Every link as a line between its discs' centres, cell data family (CrackFamily codes),
+    state (BondState, JointState; a flat joint: its bonded elements) and intact (1 bonded, 0
+    broken, a flat joint its bonded fraction)."""
+    lines = np.column_stack([snap["link_a"], snap["link_b"]]).astype(np.int64)
+    mesh = meshio.Mesh(
+        _xyz(snap["positions"]),
+        [("line", lines.reshape(-1, 2))],
+        cell_data={
+            "family": [snap["link_family"].astype(np.int32)],
+            "state": [snap["link_state"].astype(np.int32)],
+            "intact": [snap["link_intact"]],
+        },
+    )
+    mesh.write(path)
     return Path(path)
 
 
 def write_cracks(path: str | Path, cracks: dict[str, np.ndarray]) -> Path:
-    xy = np.column_stack([cracks["x"], cracks["y"]]) if len(cracks["x"]) else np.zeros((0, 2))
-    n = len(xy)
-    lines = _header("gbmpp cracks") + _points(xy)
-    lines += [f"VERTICES {n} {2 * n}", *(f"1 {k}" for k in range(n))]
-    lines += [f"POINT_DATA {n}"]
-    for name in ("family", "mode"):
-        lines += _scalars(name, np.asarray(cracks[name]), "int")
-    lines += _scalars("energy", np.asarray(cracks["energy"], dtype=float))
-    lines += _scalars("step", np.asarray(cracks["step"]), "int")
-    Path(path).write_text("\n".join(lines) + "\n")
+    """The crack events as vertices: family, mode (CrackFamily, CrackMode), energy (J), step."""
+    n = len(cracks["x"])
+    xy = np.column_stack([cracks["x"], cracks["y"]]) if n else np.zeros((0, 2))
+    mesh = meshio.Mesh(
+        _xyz(xy),
+        [("vertex", np.arange(n, dtype=np.int64)[:, None])],
+        point_data={
+            "family": np.asarray(cracks["family"], dtype=np.int32),
+            "mode": np.asarray(cracks["mode"], dtype=np.int32),
+            "energy": np.asarray(cracks["energy"], dtype=float),
+            "step": np.asarray(cracks["step"], dtype=np.int64),
+        },
+    )
+    mesh.write(path)
     return Path(path)
 
 
-def snapshot(sim: Simulation) -> dict[str, np.ndarray]:
-    """Copies of what the VTK files show, taken now. Tags are mapped to current rows."""
-    tags = np.array(sim.tags)
-    row = np.full(int(tags.max()) + 1 if len(tags) else 0, -1, dtype=np.int64)
-    row[tags] = np.arange(len(tags))
-    b, j = sim.bonds(), sim.joints()
-    return {
-        "positions": np.array(sim.positions),
-        "radii": np.array(sim.radii),
-        "velocities": np.array(sim.velocities),
-        "grains": np.array(sim.grains),
-        "minerals": np.array(sim.minerals),
-        "bond_a": row[b["tag_a"]],
-        "bond_b": row[b["tag_b"]],
-        "bond_state": np.array(b["state"]),
-        "joint_a": row[j["tag_a"]],
-        "joint_b": row[j["tag_b"]],
-        "joint_state": np.array(j["state"]),
-    }
+def write_collection(path: str | Path, entries: Sequence[tuple[float, str, str]]) -> Path:
+    """A ParaView collection (.pvd): each (axial strain, particles file, links file), names
+    relative to it, one timestep of two parts (0 the particles, 1 the links)."""
+    root = ET.Element("VTKFile", type="Collection", version="0.1")
+    coll = ET.SubElement(root, "Collection")
+    for strain, *names in entries:
+        for part, name in enumerate(names):
+            ET.SubElement(coll, "DataSet", timestep=repr(float(strain)), part=str(part), file=name)
+    ET.ElementTree(root).write(path, xml_declaration=True, encoding="utf-8")
+    return Path(path)

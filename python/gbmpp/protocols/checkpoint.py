@@ -13,6 +13,7 @@ from gbmpp.engine import CrackFamily, Simulation
 from gbmpp.genesis import Specimen
 from gbmpp.io.legacy import CRACK_COUNTS_0_1, HISTORY_0_1, SNAPSHOT_0_1, renamed
 from gbmpp.io.specimen_file import read_test_file, write_test_file
+from gbmpp.io.vtk import upgrade_snapshot
 from gbmpp.protocols.platens import HISTORY_KEYS, Loading
 from gbmpp.protocols.state import TestState
 
@@ -47,6 +48,7 @@ def write_checkpoint(path: str | Path, state: TestState) -> Path:
             "side_walls": load.side_walls,
             "crack_base": load.crack_base,
             "snapshot_strains": [s for s, _ in load.snapshots],
+            "initial_snapshot": load.initial_snapshot,
         },
     }
     return write_test_file(path, state.spec, data, record)
@@ -98,7 +100,8 @@ def _state(
     for k, strain in enumerate(lm["snapshot_strains"]):
         prefix = f"protocol/snapshots/{k:04d}/"
         snap = {name[len(prefix) :]: v for name, v in data.items() if name.startswith(prefix)}
-        load.snapshots.append((float(strain), renamed(snap, SNAPSHOT_0_1)))
+        load.snapshots.append((float(strain), upgrade_snapshot(renamed(snap, SNAPSHOT_0_1))))
+    load.initial_snapshot = bool(lm.get("initial_snapshot", False))  # False: an older file
     n, n_walls = sim.n_particles, len(sim.wall_forces())
     rows = np.concatenate([load.gauge_left, load.gauge_right])
     walls = [load.bottom, load.top, *(side or ())]

@@ -28,14 +28,19 @@ def drive(
     snapshots) until the stress falls below stop_fraction × peak
     after the peak, or the axial strain reaches max_strain. Returns why it stopped.
     `before_chunk` (optional) runs before every chunk and returns the lateral stress to record
-    (biaxial servo). A VTK snapshot is kept at the first sample past each snapshot strain, and
-    at the end. Everything the loop needs is read from the state, so a test resumed from a
-    checkpoint (`control` polls between chunks) continues exactly as it would have."""
+    (biaxial servo). A VTK snapshot is kept before loading begins (strain 0), at the first
+    sample past each snapshot strain, and at the end. Everything the loop needs is read from the
+    state, so a test resumed from a checkpoint (`control` polls between chunks) continues
+    exactly as it would have."""
     load, p = state.load, state.params
     chunk, ramp_steps = int(p["chunk"]), int(p["ramp_steps"])
     stop_fraction, max_strain = float(p["stop_fraction"]), float(p["max_strain"])
-    pending = sorted(float(e) for e in p["snapshots"])[len(load.snapshots) :]
     sim = load.sim
+    if not load.snapshots and sim.step == load.start_step:  # the state before loading: strain 0
+        load.snapshots.append((0.0, snapshot(sim)))
+        load.initial_snapshot = True
+    taken = len(load.snapshots) - int(load.initial_snapshot)  # of the requested strains
+    pending = sorted(float(e) for e in p["snapshots"])[taken:]
     speed = 0.5 * float(p["strain_rate"]) * load.height0  # each platen
     # the first sample is the state before loading: not a peak
     peak = max(load.history["axial_stress"][1:], default=0.0)

@@ -51,6 +51,7 @@ class Loading:
     start_step: int  # engine step when loading began
     side_walls: tuple[int, int] | None = None  # (left, right) servo walls of a biaxial test
     snapshots: list[tuple[float, dict[str, np.ndarray]]] = field(default_factory=list)
+    initial_snapshot: bool = False  # snapshots[0] is the state when loading began (strain 0)
     crack_base: dict[str, int] = field(default_factory=dict)  # counts when loading began
     history: dict[str, list[float]] = field(default_factory=lambda: {k: [] for k in HISTORY_KEYS})
 
