@@ -7,6 +7,7 @@ import re
 import warnings
 from pathlib import Path
 
+import meshio
 import numpy as np
 import pandas as pd
 import pytest
@@ -16,6 +17,7 @@ from matplotlib.collections import PolyCollection
 import gbmpp
 from gbmpp.engine import CrackFamily, CrackMode, read_h5_annotated, write_h5
 from gbmpp.genesis.specimen import make_specimen
+from gbmpp.io import vtk
 from gbmpp.io.columns import CRACK_UNITS, HISTORY_UNITS, SPECIMEN_UNITS
 from gbmpp.protocols import ucs
 
@@ -132,3 +134,31 @@ def test_units_agree_with_the_vocabulary():
             assert HISTORY_UNITS[name] == unit, name
     for name, unit in table("Crack log").items():
         assert CRACK_UNITS[name] == unit, name
+
+
+def test_an_older_checkpoints_snapshot_still_writes(saved, tmp_path):
+    """A snapshot in the layout before VTU (bond_*, joint_* columns) is upgraded and written."""
+    res, _ = saved
+    sim = res.specimen.sim
+    b, j = sim.bonds(), sim.joints()
+    old = {
+        "positions": np.array(sim.positions),
+        "radii": np.array(sim.radii),
+        "velocities": np.array(sim.velocities),
+        "grains": np.array(sim.grains),
+        "minerals": np.array(sim.minerals),
+        "bond_a": sim.rows_of(b["tag_a"]),
+        "bond_b": sim.rows_of(b["tag_b"]),
+        "bond_state": np.array(b["state"]),
+        "joint_a": sim.rows_of(j["tag_a"]),
+        "joint_b": sim.rows_of(j["tag_b"]),
+        "joint_state": np.array(j["state"]),
+    }
+    snap = vtk.upgrade_snapshot(old)
+    vtk.write_particles(tmp_path / "p.vtu", snap, snap)
+    vtk.write_links(tmp_path / "l.vtu", snap)
+    links = meshio.read(tmp_path / "l.vtu")
+    assert len(links.cells_dict["line"]) == len(b["tag_a"]) + len(j["tag_a"])
+    intact = links.cell_data["intact"][0]
+    assert intact.sum() == np.count_nonzero(b["state"] == 3) + np.count_nonzero(j["state"] == 3)
+    assert not np.any(meshio.read(tmp_path / "p.vtu").point_data["displacement"])

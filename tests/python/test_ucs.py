@@ -190,8 +190,19 @@ def test_files_round_trip(result, tmp_path):
     k = int(np.argmax(damage))
     mine = np.any(ends == k, axis=1)
     assert damage[k] == pytest.approx(np.mean(1 - intact[mine]), rel=1e-12)
+    fn = links.cell_data["fn"][0]
+    broken_bond = (family == pb) & (intact == 0)  # no force (a broken joint still slides)
+    assert np.all(fn[broken_bond] == 0) and np.any(fn[intact == 1] != 0)
     cracks = meshio.read(vtk_dir / "cracks.vtu")
-    assert len(cracks.points) == len(result.cracks["x"])
+    seg = cracks.points[cracks.cells_dict["line"]]  # (C, 2, 3): each crack a segment
+    assert len(seg) == len(result.cracks["x"])
+    mid = seg.mean(axis=1)[:, :2]
+    np.testing.assert_allclose(mid, np.column_stack([result.cracks["x"], result.cracks["y"]]))
+    d = seg[:, 1, :2] - seg[:, 0, :2]  # along the crack line's angle
+    np.testing.assert_allclose(np.arctan2(d[:, 1], d[:, 0]) % np.pi, result.cracks["angle"])
+    strain = cracks.cell_data["strain"][0]
+    assert np.all(np.diff(strain[np.argsort(result.cracks["step"])]) >= 0)
+    assert 0 <= strain.min() and strain.max() <= strains[-1]
 
 
 def test_bad_protocol_input(result):

@@ -62,7 +62,7 @@ class TestResult:
         _write_csv(out / "cracks.csv", self.cracks)
         self.write_h5(out / "results.h5")
         if self.snapshots:
-            write_vtk(out / "vtk", self.snapshots, self.cracks)
+            write_vtk(out / "vtk", self.snapshots, self.cracks, self.history)
         if report:
             plot_report(self, out / "report.png")
         return out
@@ -143,6 +143,7 @@ def write_vtk(
     folder: Path,
     snapshots: list[tuple[float, dict[str, np.ndarray]]],
     cracks: dict[str, np.ndarray],
+    history: dict[str, np.ndarray],
 ) -> None:
     """vtk/: particles_NNN.vtu and links_NNN.vtu per snapshot, cracks.vtu, and snapshots.pvd
     (ParaView's time series: part 0 the particles, part 1 the links, time the axial strain)."""
@@ -154,7 +155,7 @@ def write_vtk(
         vtk.write_particles(folder / particles, snap, first)
         vtk.write_links(folder / links, snap)
         entries.append((strain, particles, links))
-    vtk.write_cracks(folder / "cracks.vtu", cracks)
+    vtk.write_cracks(folder / "cracks.vtu", cracks, snapshots[-1][1], history)
     vtk.write_collection(folder / "snapshots.pvd", entries)
 
 

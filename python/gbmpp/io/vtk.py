@@ -1,7 +1,8 @@
 """VTK XML files for ParaView (written by meshio, which also reads them back): per snapshot
 particles_NNN.vtu (vertices with radius, grain, mineral, velocity, force, displacement since the
 first snapshot, damage) and links_NNN.vtu (every bond and joint as a line between disc centres,
-the broken ones included, with family and state); cracks.vtu (the crack events); and
+the broken ones included, with family, state and forces); cracks.vtu (each crack a segment
+along its crack line, with family, mode and strain); and
 snapshots.pvd, the collection ParaView opens as one time series, its time the axial strain.
 
 The first snapshot is the state when loading began (strain 0), so displacements count from it.
@@ -89,6 +90,8 @@ def snapshot(sim: Simulation) -> dict[str, np.ndarray]:
         "link_state": np.concatenate([b["state"], broke_state, j["state"], fj_bonded]).astype(
             np.int64
         ),
+        "link_fn": np.concatenate([b["fn"], np.zeros(len(broke_a)), j["fn"], fj["fn"]]),
+        "link_fs": np.concatenate([b["fs"], np.zeros(len(broke_a)), j["fs"], fj["fs"]]),
         "link_intact": np.concatenate(
             [
                 (np.asarray(b["state"]) == BondState.bonded).astype(float),
@@ -122,6 +125,8 @@ def upgrade_snapshot(snap: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
             [LINK_FAMILIES["parallel_bond"], LINK_FAMILIES["smooth_joint"]], [bonds, joints]
         ).astype(np.int64),
         "link_state": np.concatenate([snap["bond_state"], snap["joint_state"]]).astype(np.int64),
+        "link_fn": np.zeros(bonds + joints),
+        "link_fs": np.zeros(bonds + joints),
         "link_intact": np.concatenate(
             [snap["bond_state"] == BondState.bonded, snap["joint_state"] == JointState.bonded]
         ).astype(float),
@@ -163,8 +168,9 @@ def write_particles(
 
 def write_links(path: str | Path, snap: dict[str, np.ndarray]) -> Path:
     """Every link as a line between its discs' centres, cell data family (CrackFamily codes),
-    state (BondState, JointState; a flat joint: its bonded elements) and intact (1 bonded, 0
-    broken, a flat joint its bonded fraction)."""
+    state (BondState, JointState; a flat joint: its bonded elements), intact (1 bonded, 0
+    broken, a flat joint its bonded fraction), fn and fs (N, compression positive; 0 for a
+    broken bond)."""
     lines = np.column_stack([snap["link_a"], snap["link_b"]]).astype(np.int64)
     mesh = meshio.Mesh(
         _xyz(snap["positions"]),
@@ -173,24 +179,54 @@ def write_links(path: str | Path, snap: dict[str, np.ndarray]) -> Path:
             "family": [snap["link_family"].astype(np.int32)],
             "state": [snap["link_state"].astype(np.int32)],
             "intact": [snap["link_intact"]],
+            "fn": [snap["link_fn"]],
+            "fs": [snap["link_fs"]],
         },
     )
     mesh.write(path)
     return Path(path)
 
 
-def write_cracks(path: str | Path, cracks: dict[str, np.ndarray]) -> Path:
-    """The crack events as vertices: family, mode (CrackFamily, CrackMode), energy (J), step."""
+def write_cracks(
+    path: str | Path,
+    cracks: dict[str, np.ndarray],
+    snap: dict[str, np.ndarray],
+    history: dict[str, np.ndarray],
+) -> Path:
+    """Each crack as a line segment along its crack line through its contact point, 2·min(R_a,
+    R_b) long (a parallel bond's diameter at pb_rmul 1; radii from `snap`), with cell data
+    family, mode (CrackFamily, CrackMode), energy (J), step and strain (the axial strain at its
+    step, interpolated in the test's `history`)."""
     n = len(cracks["x"])
-    xy = np.column_stack([cracks["x"], cracks["y"]]) if n else np.zeros((0, 2))
+    radius = np.zeros(int(snap["tags"].max()) + 1 if len(snap["tags"]) else 0)
+    radius[snap["tags"]] = snap["radii"]
+    tag_a, tag_b = (np.asarray(cracks[k], dtype=np.int64) for k in ("tag_a", "tag_b"))
+    known = (tag_a < len(radius)) & (tag_b < len(radius))
+    half = np.where(
+        known,
+        np.minimum(radius[np.where(known, tag_a, 0)], radius[np.where(known, tag_b, 0)]),
+        0.0,
+    )
+    angle = np.asarray(cracks["angle"], dtype=float)
+    along = half[:, None] * np.column_stack([np.cos(angle), np.sin(angle)])
+    centre = np.column_stack([cracks["x"], cracks["y"]]) if n else np.zeros((0, 2))
+    points = np.vstack([centre - along, centre + along])
+    segments = np.column_stack([np.arange(n), n + np.arange(n)]).astype(np.int64)
+    step = np.asarray(cracks["step"], dtype=np.int64)
+    strain = (
+        np.interp(step, history["step"], history["axial_strain"])
+        if len(history["step"])
+        else np.zeros(n)
+    )
     mesh = meshio.Mesh(
-        _xyz(xy),
-        [("vertex", np.arange(n, dtype=np.int64)[:, None])],
-        point_data={
-            "family": np.asarray(cracks["family"], dtype=np.int32),
-            "mode": np.asarray(cracks["mode"], dtype=np.int32),
-            "energy": np.asarray(cracks["energy"], dtype=float),
-            "step": np.asarray(cracks["step"], dtype=np.int64),
+        _xyz(points),
+        [("line", segments.reshape(-1, 2))],
+        cell_data={
+            "family": [np.asarray(cracks["family"], dtype=np.int32)],
+            "mode": [np.asarray(cracks["mode"], dtype=np.int32)],
+            "energy": [np.asarray(cracks["energy"], dtype=float)],
+            "step": [step],
+            "strain": [strain],
         },
     )
     mesh.write(path)
