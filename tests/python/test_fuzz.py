@@ -1388,7 +1388,10 @@ def argvs(draw: st.DrawFn, files: Path) -> list[str]:
         ]
         argv += [] if clean else draw(st.sampled_from([[], ["extra"]]))
     elif command == "demo":
-        argv += draw(st.sampled_from([["extra"], ["--rock", "x"], ["--quiet"]]))
+        # refused while parsing (a valid demo would run a genesis, which the fuzz forbids)
+        argv += draw(
+            st.sampled_from([["extra"], ["--width", "-1"], ["--seed", "x"], ["--threads", "0"]])
+        )
     return argv
 
 
@@ -1404,7 +1407,7 @@ def test_cli_random_arguments(data: st.DataObject, bad_files: Path, capsys: Any)
     capsys.readouterr()  # the fixture spans all examples: start clean
     with (
         mock.patch("gbmpp.genesis.specimen.cached_pack_box", _no_genesis),
-        mock.patch("gbmpp.cli.demo.main", _no_genesis),
+        mock.patch("gbmpp.cli.demo.run", _no_genesis),
     ):
         try:
             code = cli.main(argv)

@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 from conftest import small_rock
 
-from gbmpp import cli
+from gbmpp import cli, rocks
 from gbmpp._version import __version__
 from gbmpp.cli import lock
 from gbmpp.engine import CrackFamily
@@ -30,6 +30,7 @@ from gbmpp.protocols import ucs
 from gbmpp.protocols.common import MIN_GRAINS_ACROSS, SUMMARY_SCHEMA_VERSION, size_notes
 from gbmpp.protocols.platens import HISTORY_KEYS
 from gbmpp.rocks import Rock
+from gbmpp.rocks.heterogeneity import design_heterogeneity
 
 SUMMARY_KEYS = {
     "test",
@@ -315,3 +316,23 @@ def test_one_process_per_output_folder(tmp_path, capsys):
     held.write_text("12345 another-host")  # cannot be checked from here: refused
     assert cli.main([*args, "--out", str(out), "--force"]) == 1
     assert "another-host" in capsys.readouterr().err
+
+
+def test_demo_takes_the_tests_options(tmp_path, capsys):
+    rock = tmp_path / "small.toml"
+    small_rock().save(rock)
+    out = tmp_path / "demo"
+    argv = ["demo", "--rock", str(rock), "--width", "0.02", "--height", "0.04", "--seed", "3"]
+    assert (
+        cli.main([*argv, "--strain-rate", "4", "--threads", "1", "--quiet", "--out", str(out)]) == 0
+    )
+    s = json.loads((out / "summary.json").read_text())
+    assert s["genesis"]["width_m"] == 0.02 and s["genesis"]["height_m"] == 0.04
+    assert s["seed"] == 3 and s["strain_rate_per_s"] == 4.0 and s["run"]["threads"] == 1
+    assert s["rock"] == small_rock().name and (out / "report.png").exists()
+    assert "UCS test" in capsys.readouterr().out
+    from gbmpp.cli.demo import QUICK_HEIGHT, QUICK_WIDTH  # noqa: PLC0415
+
+    # --quick stays above the size note's limit for the demo's preset
+    mean = design_heterogeneity(rocks.get("ldb-granite"))["mean_grain_size_m"]
+    assert min(QUICK_WIDTH, QUICK_HEIGHT) / mean >= MIN_GRAINS_ACROSS

@@ -15,21 +15,64 @@ from typing import Any
 
 from gbmpp import rocks
 from gbmpp.analysis import PRIMARY, THRESHOLD_STRESSES, THRESHOLDS
+from gbmpp.cli.args import positive, thread_count, whole
 from gbmpp.genesis import DEFAULT_HEIGHT, DEFAULT_WIDTH, make_specimen
 from gbmpp.protocols import ucs
+from gbmpp.protocols.ucs import DEFAULT_STRAIN_RATE
 from gbmpp.viz import plot_specimen
+
+# --quick: a quarter of the area (about 5,000 discs, 11 mean grain sizes across), same discs
+QUICK_WIDTH, QUICK_HEIGHT = 0.025, 0.05
+
+
+def add_arguments(ap: argparse.ArgumentParser) -> None:
+    """The demo's options (`gbmpp demo --help`)."""
+    ap.add_argument("--rock", default="ldb-granite", help="preset name or rock .toml file")
+    ap.add_argument(
+        "--width", type=positive, default=DEFAULT_WIDTH, help="specimen width, m (default 0.05)"
+    )
+    ap.add_argument(
+        "--height", type=positive, default=DEFAULT_HEIGHT, help="specimen height, m (default 0.1)"
+    )
+    ap.add_argument(
+        "--quick",
+        action="store_true",
+        help=f"a {QUICK_WIDTH * 1e3:g} × {QUICK_HEIGHT * 1e3:g} mm specimen instead (about a "
+        "quarter of the discs, the same preset): a first look, not the calibrated figures",
+    )
+    ap.add_argument("--seed", type=whole, default=1, help="genesis seed (default 1)")
+    ap.add_argument(
+        "--strain-rate",
+        type=positive,
+        default=DEFAULT_STRAIN_RATE,
+        help=f"axial strain rate, 1/s (default {DEFAULT_STRAIN_RATE:g})",
+    )
+    ap.add_argument(
+        "--threads", type=thread_count, default=None, help="OpenMP threads (default: all)"
+    )
+    ap.add_argument("--out", type=Path, default=Path("out/demo"), help="output directory")
+    ap.add_argument("--quiet", action="store_true", help="no progress bars")
 
 
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--width", type=float, default=DEFAULT_WIDTH, help="specimen width, m")
-    ap.add_argument("--height", type=float, default=DEFAULT_HEIGHT, help="specimen height, m")
-    ap.add_argument("--seed", type=int, default=1, help="genesis seed")
-    ap.add_argument("--out", type=Path, default=Path("out/demo"), help="output directory")
-    args = ap.parse_args(argv)
+    add_arguments(ap)
+    run(ap.parse_args(argv))
+
+
+def run(args: argparse.Namespace) -> None:
+    """The demo with the options of add_arguments."""
+    width, height = (QUICK_WIDTH, QUICK_HEIGHT) if args.quick else (args.width, args.height)
     t0 = time.perf_counter()
-    rock = rocks.ldb_granite()
-    spec = make_specimen(rock, width=args.width, height=args.height, seed=args.seed, progress=True)
+    rock = rocks.get(args.rock)
+    spec = make_specimen(
+        rock,
+        width=width,
+        height=height,
+        seed=args.seed,
+        threads=args.threads,
+        progress=not args.quiet,
+    )
     t1 = time.perf_counter()
     args.out.mkdir(parents=True, exist_ok=True)
     plot_specimen(spec, args.out / "specimen.png")
@@ -40,7 +83,7 @@ def main(argv: list[str] | None = None) -> None:
     )
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        res = ucs(spec, progress=True)
+        res = ucs(spec, strain_rate=args.strain_rate, progress=not args.quiet)
     res.save(args.out)
     t2 = time.perf_counter()
     s = res.summary

@@ -112,7 +112,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p = sub.add_parser("report", help="re-draw report.png from a test's output directory")
     p.add_argument("dir", type=Path, help="the test's output directory")
-    sub.add_parser("demo", help="the LdB granite UCS test (make demo)")
+    demo.add_arguments(sub.add_parser("demo", help="the LdB granite UCS test (make demo)"))
     studies.add_parsers(sub, thread_count)
     rerun.add_parser(sub, thread_count)
     rock.add_parser(sub)
@@ -167,7 +167,7 @@ def _run(args: argparse.Namespace) -> int:
     if args.command == "rock":
         return rock.run(args)
     if args.command == "demo":
-        demo.main([])
+        demo.run(args)
         return 0
     if args.command == "rerun":
         return _rerun(args)
