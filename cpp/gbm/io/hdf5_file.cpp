@@ -1,9 +1,14 @@
 #include "gbm/io/hdf5_file.hpp"
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <vector>
 
 #include "gbm/core/errors.hpp"
 
@@ -138,39 +143,85 @@ void write_attributes(hid_t loc, const std::map<std::string, std::string>& attri
 }
 }  // namespace
 
+namespace {
+// The file is built in memory (HDF5's core driver, no backing store), then its image is written
+// with plain POSIX calls: a write that fails (a full disk, a file size limit) is an ordinary
+// errno error, the library is never left holding a half-written file (which crashed the
+// process at exit when HDF5 wrote to the disk itself), and the temporary file is removed.
+std::vector<char> file_image(const std::string& name, const FileContents& contents,
+                             const std::string& path) {
+  Handle fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};
+  check(H5Pset_fapl_core(fapl.id, std::size_t{1} << 20, 0), "set up the in-memory file", path);
+  Handle file{H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id), H5Fclose};
+  if (file.id < 0) fail_input("cannot create HDF5 file ", path, " (in memory)");
+  Handle lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
+  H5Pset_create_intermediate_group(lcpl.id, 1);
+  for (const auto& [dname, d] : contents.datasets) {
+    if (d.shape.empty() || d.shape.size() > 2) fail_input("dataset ", dname, ": rank 1 or 2");
+    hsize_t dims[2] = {d.shape[0], d.shape.size() > 1 ? d.shape[1] : 1};
+    std::size_t n = d.shape[0] * (d.shape.size() > 1 ? d.shape[1] : 1);
+    if ((d.is_int ? d.i64.size() : d.f64.size()) != n)
+      fail_input("dataset ", dname, ": data size does not match its shape");
+    Handle space{H5Screate_simple(static_cast<int>(d.shape.size()), dims, nullptr), H5Sclose};
+    const hid_t ftype = d.is_int ? H5T_STD_I64LE : H5T_IEEE_F64LE;
+    Handle ds{
+        H5Dcreate2(file.id, dname.c_str(), ftype, space.id, lcpl.id, H5P_DEFAULT, H5P_DEFAULT),
+        H5Dclose};
+    if (ds.id < 0) fail_input("HDF5 file ", path, ": could not create dataset ", dname);
+    if (n > 0) {
+      const herr_t st =
+          d.is_int
+              ? H5Dwrite(ds.id, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, d.i64.data())
+              : H5Dwrite(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, d.f64.data());
+      check(st, "write dataset " + dname, path);
+    }
+    write_attributes(ds.id, d.attributes, path);
+  }
+  write_attributes(file.id, contents.attributes, path);
+  check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), "flush", path);
+  const ssize_t size = H5Fget_file_image(file.id, nullptr, 0);
+  if (size < 0) fail_input("HDF5 file ", path, ": could not take the file image");
+  std::vector<char> image(static_cast<std::size_t>(size));
+  if (H5Fget_file_image(file.id, image.data(), image.size()) != size)
+    fail_input("HDF5 file ", path, ": could not take the file image");
+  return image;
+}
+
+// Write `image` to `tmp` (created or truncated) and fsync it; on any failure remove `tmp` and
+// throw an InputError with the system's reason (e.g. "No space left on device").
+void write_image(const std::string& tmp, const std::vector<char>& image) {
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail_input("cannot create ", tmp, ": ", std::strerror(errno));
+  std::size_t done = 0;
+  int error = 0;
+  while (done < image.size()) {
+    const ssize_t w = ::write(fd, image.data() + done, image.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      error = w < 0 ? errno : ENOSPC;
+      break;
+    }
+    done += static_cast<std::size_t>(w);
+  }
+  if (error == 0 && ::fsync(fd) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error != 0) {
+    ::unlink(tmp.c_str());
+    fail_input("cannot write ", tmp, " (", image.size(), " bytes): ", std::strerror(error),
+               "; the previous file, if any, is unchanged");
+  }
+}
+}  // namespace
+
 void write_file(const std::string& path, const FileContents& contents) {
   silence();
   const std::string tmp = path + ".tmp";
-  {
-    Handle file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
-    if (file.id < 0) fail_input("cannot create HDF5 file ", tmp);
-    Handle lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
-    H5Pset_create_intermediate_group(lcpl.id, 1);
-    for (const auto& [name, d] : contents.datasets) {
-      if (d.shape.empty() || d.shape.size() > 2) fail_input("dataset ", name, ": rank 1 or 2");
-      hsize_t dims[2] = {d.shape[0], d.shape.size() > 1 ? d.shape[1] : 1};
-      std::size_t n = d.shape[0] * (d.shape.size() > 1 ? d.shape[1] : 1);
-      if ((d.is_int ? d.i64.size() : d.f64.size()) != n)
-        fail_input("dataset ", name, ": data size does not match its shape");
-      Handle space{H5Screate_simple(static_cast<int>(d.shape.size()), dims, nullptr), H5Sclose};
-      const hid_t ftype = d.is_int ? H5T_STD_I64LE : H5T_IEEE_F64LE;
-      Handle ds{
-          H5Dcreate2(file.id, name.c_str(), ftype, space.id, lcpl.id, H5P_DEFAULT, H5P_DEFAULT),
-          H5Dclose};
-      if (ds.id < 0) fail_input("HDF5 file ", path, ": could not create dataset ", name);
-      if (n > 0) {
-        const herr_t st =
-            d.is_int
-                ? H5Dwrite(ds.id, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, d.i64.data())
-                : H5Dwrite(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, d.f64.data());
-        check(st, "write dataset " + name, path);
-      }
-      write_attributes(ds.id, d.attributes, path);
-    }
-    write_attributes(file.id, contents.attributes, path);
-    check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), "flush", path);
+  write_image(tmp, file_image(tmp, contents, path));
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(tmp.c_str());
+    fail_input("cannot move ", tmp, " to ", path, ": ", std::strerror(error));
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail_input("cannot move ", tmp, " to ", path);
 }
 
 FileContents read_file(const std::string& path) {

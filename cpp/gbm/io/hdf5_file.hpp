@@ -1,7 +1,8 @@
 // Plain HDF5 files through the C library: named 1-D or 2-D datasets of float64 or int64 under
 // groups ("history/axial_stress"), string attributes on the root and on each dataset (its
-// "units", the convention xarray and netCDF readers show). Written to a temporary
-// file and renamed, so an interrupted write never damages an existing file.
+// "units", the convention xarray and netCDF readers show). Built in memory, written to a
+// temporary file with fsync and renamed, so an interrupted or failed write (kill -9, a full
+// disk) never damages an existing file and leaves no temporary one behind.
 #pragma once
 
 #include <cstdint>
@@ -25,8 +26,8 @@ struct FileContents {
   std::map<std::string, std::string> attributes;  ///< root string attributes
 };
 
-/// Write `contents` to `path` atomically (path.tmp, then rename). Throws InputError naming the
-/// path on failure.
+/// Write `contents` to `path` atomically (path.tmp, fsync, then rename). Throws InputError
+/// naming the path and the system's reason (e.g. "No space left on device") on failure.
 void write_file(const std::string& path, const FileContents& contents);
 
 /// Read every dataset (with its string attributes) and root string attribute of `path`. Throws
