@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -85,3 +88,14 @@ def pytest_addoption(parser):
         default=False,
         help="rewrite the golden files of tests/data/golden (then review the diff)",
     )
+
+
+def assert_same_result(a: Path, b: Path) -> None:
+    """Two test output folders hold the same result: summary.json but for the wall time and the
+    run record (argv, threads, time), and history.csv and cracks.csv byte for byte."""
+    first, second = (json.loads((d / "summary.json").read_text()) for d in (a, b))
+    for s in (first, second):
+        s.pop("wall_time_s"), s.pop("run")
+    assert first == second
+    for name in ("history.csv", "cracks.csv"):
+        assert (a / name).read_text() == (b / name).read_text(), name

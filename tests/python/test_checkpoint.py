@@ -9,7 +9,7 @@ import warnings
 
 import numpy as np
 import pytest
-from conftest import small_rock
+from conftest import assert_same_result, small_rock
 
 from gbmpp.engine import Simulation
 from gbmpp.genesis.specimen import make_specimen
@@ -204,13 +204,7 @@ def test_cli_sigterm_then_resume_gives_the_uninterrupted_result(specimen_file, t
 
     assert cli.main(["resume", str(cut), "--quiet", "--threads", "2"]) == 0
     assert "ucs: peak" in capsys.readouterr().out
-    a = json.loads((whole / "summary.json").read_text())
-    b = json.loads((cut / "summary.json").read_text())
-    for s in (a, b):  # the wall time and the run record (argv, threads, time) differ
-        s.pop("wall_time_s"), s.pop("run")
-    assert a == b
-    assert (whole / "history.csv").read_text() == (cut / "history.csv").read_text()
-    assert (whole / "cracks.csv").read_text() == (cut / "cracks.csv").read_text()
+    assert_same_result(whole, cut)
     assert not (cut / "checkpoint.h5").exists()
     assert cli.main(["resume", str(cut)]) == 1  # nothing left to resume: one clear line
     assert "no such file" in capsys.readouterr().err

@@ -4,7 +4,6 @@ result bit for bit."""
 
 from __future__ import annotations
 
-import json
 import os
 import signal
 import subprocess
@@ -13,7 +12,7 @@ import time
 
 import numpy as np
 import pytest
-from conftest import small_rock
+from conftest import assert_same_result, small_rock
 
 from gbmpp import cli
 from gbmpp.genesis.specimen import make_specimen
@@ -38,12 +37,17 @@ def _start(argv: list[str]) -> subprocess.Popen[str]:
     )
 
 
-def _kill_after_a_checkpoint(proc: subprocess.Popen[str], ckpt, delay: float) -> bool:
-    """Wait for `ckpt` to exist, then `delay` s more, then SIGKILL. False if the run ended first."""
+def _wait_for(ckpt, proc: subprocess.Popen[str]) -> None:
+    """Until `ckpt` exists (or the run ends)."""
     deadline = time.monotonic() + 120
     while not ckpt.exists() and proc.poll() is None:
         assert time.monotonic() < deadline, "no checkpoint appeared"
         time.sleep(0.01)
+
+
+def _kill_after_a_checkpoint(proc: subprocess.Popen[str], ckpt, delay: float) -> bool:
+    """Wait for `ckpt` to exist, then `delay` s more, then SIGKILL. False if the run ended first."""
+    _wait_for(ckpt, proc)
     time.sleep(delay)
     killed = proc.poll() is None
     if killed:
@@ -72,13 +76,7 @@ def test_kill_9_at_random_points_then_resume_gives_the_uninterrupted_result(spec
     assert kills >= 2  # the faults were injected (the runs last several seconds)
     if ckpt.exists():  # the last resumed run may have finished before its kill
         assert cli.main(["resume", str(cut), "--quiet", "--threads", "2"]) == 0
-    a = json.loads((whole / "summary.json").read_text())
-    b = json.loads((cut / "summary.json").read_text())
-    for s in (a, b):  # the wall time and the run record (argv, threads, time) differ
-        s.pop("wall_time_s"), s.pop("run")
-    assert a == b
-    assert (whole / "history.csv").read_text() == (cut / "history.csv").read_text()
-    assert (whole / "cracks.csv").read_text() == (cut / "cracks.csv").read_text()
+    assert_same_result(whole, cut)
 
 
 WRITE_UNDER_A_FAULT = """
@@ -128,18 +126,11 @@ def test_a_full_disk_during_a_test_stops_it_and_the_checkpoint_resumes(specimen,
     cut = tmp_path / "cut"
     ckpt = cut / "checkpoint.h5"
     proc = _start(["ucs", *args, "--out", str(cut), "--checkpoint-every", "0.05"])
-    deadline = time.monotonic() + 120
-    while not ckpt.exists() and proc.poll() is None:
-        assert time.monotonic() < deadline, "no checkpoint appeared"
-        time.sleep(0.01)
+    _wait_for(ckpt, proc)
     os.symlink("/dev/full", cut / "checkpoint.h5.tmp")  # the disk is full from now on
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 1 and "No space left on device" in err, err
     assert "Traceback" not in err
     read_checkpoint(ckpt)  # the last good checkpoint is whole
     assert cli.main(["resume", str(cut), "--quiet"]) == 0  # space again: resume
-    a = json.loads((whole / "summary.json").read_text())
-    b = json.loads((cut / "summary.json").read_text())
-    for s in (a, b):
-        s.pop("wall_time_s"), s.pop("run")
-    assert a == b
+    assert_same_result(whole, cut)

@@ -198,7 +198,7 @@ def _rerun(args: argparse.Namespace) -> int:
     _claim_output(args.out, args.force, "rerun")
     try:
         spec = rerun.rebuild(old, args.threads, not args.quiet)
-        kw = rerun.rerun_args(args, old)
+        kw = rerun.protocol_kwargs(old, progress=not args.quiet)
         run = protocol(old["test"]).run
         status = watch(
             lambda c: run(spec, control=c, **kw), args.out, args.checkpoint_every, old["test"]

@@ -6,7 +6,6 @@ and the wall time (tested); elsewhere see the README's determinism note."""
 
 from __future__ import annotations
 
-import argparse
 import inspect
 import json
 from pathlib import Path
@@ -76,20 +75,16 @@ def rebuild(summary: dict[str, Any], threads: int | None, progress: bool) -> Spe
     )
 
 
-def protocol_kwargs(summary: dict[str, Any]) -> dict[str, Any]:
-    """The recorded protocol arguments the test's function takes (the others, such as a
-    biaxial test's derived speed cap, follow from these)."""
-    run = protocol(summary["test"]).run
-    takes = inspect.signature(run).parameters
-    return {k: v for k, v in summary["protocol_arguments"].items() if k in takes}
+def protocol_kwargs(summary: dict[str, Any], progress: bool) -> dict[str, Any]:
+    """The protocol call's keyword arguments: the recorded protocol arguments the test's
+    function takes (the others, such as a biaxial test's derived speed cap, follow from these),
+    and `progress`."""
+    takes = inspect.signature(protocol(summary["test"]).run).parameters
+    recorded = {k: v for k, v in summary["protocol_arguments"].items() if k in takes}
+    return recorded | {"progress": progress}
 
 
 def compare(old: dict[str, Any], new: dict[str, Any]) -> list[str]:
     """The keys whose values differ between two summaries, but for those of the run itself."""
     skip = {"run", "wall_time_s"}
     return sorted(k for k in old.keys() | new.keys() if k not in skip and old.get(k) != new.get(k))
-
-
-def rerun_args(args: argparse.Namespace, summary: dict[str, Any]) -> dict[str, Any]:
-    """The protocol call's keyword arguments for the rerun (progress from the flags)."""
-    return protocol_kwargs(summary) | {"progress": not args.quiet}

@@ -5,6 +5,10 @@ or a count)."""
 
 from __future__ import annotations
 
+from typing import Any
+
+import numpy as np
+
 from gbmpp.engine import CRACK_COUNTS
 
 HISTORY_UNITS: dict[str, str] = {
@@ -60,3 +64,12 @@ def units(group: str, name: str) -> str:
     """The unit of column `name` of results.h5 group `group` ("" when it is not documented)."""
     table = {"history": HISTORY_UNITS, "cracks": CRACK_UNITS, "specimen": SPECIMEN_UNITS}
     return table.get(group, {}).get(name, "")
+
+
+def stored(name: str, values: Any, integers: frozenset[str]) -> np.ndarray:
+    """Column `name` as results.h5 and gbmpp.load hold it: a count (in `integers`) whose values
+    are whole numbers as int64 (a history samples its counts as floats; a CSV reads them back as
+    floats), anything else as it is."""
+    a = np.asarray(values)
+    whole = a.dtype.kind == "f" and bool(np.all(np.isfinite(a) & (a == np.round(a))))
+    return a.astype(np.int64) if name in integers and whole else a

@@ -18,7 +18,13 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from gbmpp.engine import CrackFamily, CrackMode
-from gbmpp.io.columns import CRACK_INTEGERS, CRACK_UNITS, HISTORY_INTEGERS, HISTORY_UNITS
+from gbmpp.io.columns import (
+    CRACK_INTEGERS,
+    CRACK_UNITS,
+    HISTORY_INTEGERS,
+    HISTORY_UNITS,
+    stored,
+)
 from gbmpp.io.results import TestResult
 from gbmpp.io.specimen_record import SpecimenRecord
 from gbmpp.viz.report import report_figure
@@ -90,13 +96,8 @@ def load(out: str | Path) -> LoadedResult:
 
 
 def _frame(columns: dict[str, np.ndarray], integers: frozenset[str]) -> pd.DataFrame:
-    """Columns in order; a count column that holds whole numbers as int64 (a CSV reads floats)."""
-    out = {}
-    for name, values in columns.items():
-        a = np.asarray(values)
-        whole = a.dtype.kind == "f" and bool(np.all(np.isfinite(a) & (a == np.round(a))))
-        out[name] = a.astype(np.int64) if name in integers and whole else a
-    return pd.DataFrame(out)
+    """Columns in order, counts as int64 (io.columns.stored)."""
+    return pd.DataFrame({name: stored(name, v, integers) for name, v in columns.items()})
 
 
 def _crack_frame(cracks: dict[str, np.ndarray]) -> pd.DataFrame:

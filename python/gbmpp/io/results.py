@@ -16,7 +16,7 @@ import numpy as np
 from gbmpp.engine import read_h5, write_h5
 from gbmpp.genesis import Specimen
 from gbmpp.io import vtk
-from gbmpp.io.columns import CRACK_INTEGERS, HISTORY_INTEGERS, units
+from gbmpp.io.columns import CRACK_INTEGERS, HISTORY_INTEGERS, stored, units
 from gbmpp.io.legacy import upgrade_history, upgrade_summary
 from gbmpp.io.specimen_record import (
     SpecimenRecord,
@@ -73,9 +73,9 @@ class TestResult:
         attribute; written to a temporary file, then renamed."""
         data: dict[str, np.ndarray] = {}
         data.update(
-            {f"history/{k}": _typed(k, v, HISTORY_INTEGERS) for k, v in self.history.items()}
+            {f"history/{k}": stored(k, v, HISTORY_INTEGERS) for k, v in self.history.items()}
         )
-        data.update({f"cracks/{k}": _typed(k, v, CRACK_INTEGERS) for k, v in self.cracks.items()})
+        data.update({f"cracks/{k}": stored(k, v, CRACK_INTEGERS) for k, v in self.cracks.items()})
         attrs = {"summary": json.dumps(_jsonable(self.summary)), "format": "gbmpp results 1"}
         if isinstance(self.specimen, Specimen):
             data.update(specimen_datasets(self.specimen))
@@ -157,15 +157,6 @@ def write_vtk(
         entries.append((strain, particles, links))
     vtk.write_cracks(folder / "cracks.vtu", cracks, snapshots[-1][1], history)
     vtk.write_collection(folder / "snapshots.pvd", entries)
-
-
-def _typed(name: str, values: Any, integers: frozenset[str]) -> np.ndarray:
-    """A column as results.h5 stores it: a count as int64 (exact: counts are whole numbers),
-    anything else as it is."""
-    a = np.asarray(values)
-    if name in integers and a.dtype.kind == "f" and np.all(np.isfinite(a) & (a == np.round(a))):
-        return a.astype(np.int64)
-    return a
 
 
 def _check_summary(summary: Any, path: Path) -> None:
