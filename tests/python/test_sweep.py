@@ -8,6 +8,7 @@ import dataclasses
 import json
 import math
 import os
+import signal
 from pathlib import Path
 
 import numpy as np
@@ -94,12 +95,12 @@ _CRASH_MARK = "GBMPP_TEST_CRASH_MARK"
 
 
 def crash_once(task: Task, cache: str | None, threads: int) -> dict:
-    """Kills its worker process the first time (a segfault or an OOM kill looks the same to the
-    pool), then runs the task."""
+    """Kills its worker process with SIGKILL the first time (kill -9; a segfault or an OOM kill
+    looks the same to the pool), then runs the task."""
     mark = Path(os.environ[_CRASH_MARK])
     if not mark.exists():
         mark.write_text("crashed")
-        os._exit(1)
+        os.kill(os.getpid(), signal.SIGKILL)
     return run_task(task, cache, threads)
 
 

@@ -1,0 +1,85 @@
+"""How far apart do two UCS tests of one specimen land when their inputs differ by nothing a
+laboratory could see? The validation specimen of each seed loaded at ε̇ × (1 + k·1e-9), k = 0..K,
+every other input the same: the spread over k is the run-to-run scatter that chaos alone gives
+(a cracking specimen amplifies a last-bit difference of the platen velocity), the floor below
+which a rate ladder's differences cannot be read. Plan and criterion: bench/RESULTS.md,
+"Chaos floor".
+
+    python bench/bench_chaos.py [--seeds 201 202] [--rate 2] [--k 4] [--workers 2]
+        [--cache /tmp/recal/packings] [--out chaos.csv]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+
+from bench_step import header
+from gbmpp import rocks
+from gbmpp.studies.sweep import Task, run_local
+
+COLUMNS = (
+    "seed",
+    "k",
+    "strain_rate",
+    "steps",
+    "wall_time_s",
+    "peak_stress_pa",
+    "youngs_modulus_pa",
+    "poisson_ratio",
+    "crack_initiation_pa",
+    "crack_damage_pa",
+    "cracks",
+)
+# the quantities the rate criterion judges (bench/RESULTS.md), as (column, table name)
+JUDGED = (
+    ("peak_stress_pa", "UCS"),
+    ("youngs_modulus_pa", "E"),
+    ("poisson_ratio", "ν"),
+    ("crack_initiation_pa", "σci"),
+    ("crack_damage_pa", "σcd"),
+)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, nargs="+", default=[201, 202])
+    ap.add_argument("--rate", type=float, default=2.0, help="ε̇ before the perturbation, 1/s")
+    ap.add_argument("--k", type=int, default=3, help="largest k of ε̇ × (1 + k·1e-9)")
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--cache", default="bench/.cache/packings")
+    ap.add_argument("--out", default="chaos.csv")
+    args = ap.parse_args()
+    print(header(f"{args.workers} workers × 1 thread"))
+    rock = rocks.get("ldb-granite").to_dict()
+    tasks = [
+        Task(
+            name=f"chaos-{seed}-{k}",
+            rock=rock,
+            test="ucs",
+            seed=seed,
+            size={"width": 0.05, "height": 0.10},
+            params={"strain_rate": args.rate * (1 + k * 1e-9)},
+            labels={"k": k, "strain_rate": args.rate * (1 + k * 1e-9)},
+        )
+        for seed in args.seeds
+        for k in range(args.k + 1)
+    ]
+    rows = run_local(tasks, workers=args.workers, threads=1, packing_cache=args.cache)
+    with open(args.out, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(COLUMNS)
+        for r in rows:
+            w.writerow([r.get(c, r.get("error")) for c in COLUMNS])
+    print("| seed | quantity | min | max | (max − min)/mean |")
+    print("|---|---|---|---|---|")
+    for seed in args.seeds:
+        mine = [r for r in rows if r["seed"] == seed and r["status"] == "ok"]
+        for col, name in JUDGED:
+            v = [float(r[col]) for r in mine]
+            spread = (max(v) - min(v)) / (sum(v) / len(v))
+            print(f"| {seed} | {name} | {min(v):.4g} | {max(v):.4g} | {spread:.2%} |")
+
+
+if __name__ == "__main__":
+    main()
