@@ -5,10 +5,13 @@ SHELL := /bin/bash
 VENV ?= .venv
 PY := $(VENV)/bin/python
 APT_PACKAGES := libeigen3-dev libhdf5-dev libgtest-dev cmake g++ make clang-format
+# make test only: the report.html test opens the page in headless Chromium (Debian's package;
+# Ubuntu ships Chromium as a snap, and there that one test is skipped with its reason)
+TEST_APT_PACKAGES := chromium-headless-shell
 BUILD_DIR := build/cpp
 CPP_SOURCES = $(shell find cpp tests/cpp -name '*.cpp' -o -name '*.hpp')
 
-.PHONY: demo test deps venv install install-test cpp-test lint py-test bench clean
+.PHONY: demo test deps test-deps venv install install-test cpp-test lint py-test bench clean
 
 deps:
 	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
@@ -17,6 +20,15 @@ deps:
 	  echo "installing Debian packages:$$missing"; \
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
 	fi
+
+test-deps: deps
+	@for p in $(TEST_APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 && continue; \
+	  apt-cache show $$p >/dev/null 2>&1 || apt-get update -qq; \
+	  if apt-cache show $$p >/dev/null 2>&1; then \
+	    echo "installing Debian package: $$p"; \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$p; \
+	  else echo "note: no Debian package $$p here: the report.html browser test is skipped"; fi; \
+	done
 
 $(PY): | deps
 	python3 -m venv $(VENV)
@@ -28,7 +40,7 @@ venv: $(PY)
 install: deps venv
 	$(PY) -m pip install -q .
 
-install-test: deps venv
+install-test: deps test-deps venv
 	$(PY) -m pip install -q ".[test]"
 
 demo: install

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -99,3 +100,40 @@ def assert_same_result(a: Path, b: Path) -> None:
     assert first == second
     for name in ("history.csv", "cracks.csv"):
         assert (a / name).read_text() == (b / name).read_text(), name
+
+
+SIGMA3 = 10e6  # the biaxial fixture's confinement, Pa
+
+
+@pytest.fixture(scope="session")
+def disc_result():
+    """A Brazilian test of a 30 mm disc of small_rock (shared by the protocol and report tests)."""
+    from gbmpp.genesis.specimen import make_specimen
+    from gbmpp.protocols import brazilian
+
+    spec = make_specimen(small_rock(), shape="disc", diameter=0.03, seed=5)
+    return brazilian(spec)  # 0.5 /s: the 95th-percentile imbalance is 0.7 % (1.6 % at 1 /s)
+
+
+@pytest.fixture(scope="session")
+def biaxial_result():
+    """A biaxial test at SIGMA3 of a 20 × 40 mm specimen of small_rock."""
+    from gbmpp.genesis.specimen import make_specimen
+    from gbmpp.protocols import biaxial
+
+    spec = make_specimen(small_rock(), width=0.02, height=0.04, seed=2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return biaxial(spec, SIGMA3, strain_rate=2.0)
+
+
+@pytest.fixture(scope="session")
+def ucs_result():
+    """A UCS test of a 20 × 40 mm specimen of small_rock at 4/s (coarse and fast)."""
+    from gbmpp.genesis.specimen import make_specimen
+    from gbmpp.protocols import ucs
+
+    spec = make_specimen(small_rock(), width=0.02, height=0.04, seed=3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return ucs(spec, strain_rate=4.0)

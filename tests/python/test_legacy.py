@@ -49,7 +49,7 @@ def test_a_0_1_output_folder_reads_with_the_current_names(result_0_1):
     np.testing.assert_allclose(  # the CSV keeps 10 significant digits
         res.history["cracks_smooth_joint_shear"], result_0_1["history/cracks_sj_shear"]
     )
-    assert len(report_figure(res).axes) == 4
+    assert len(report_figure(res).axes) == 7  # six panels and the crack map
 
 
 def test_a_0_1_summary_gets_the_current_thresholds_and_keeps_its_own():

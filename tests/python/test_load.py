@@ -4,32 +4,25 @@ from results.h5, the CSV fallback, and units on every results.h5 dataset."""
 from __future__ import annotations
 
 import re
-import warnings
 from pathlib import Path
 
 import meshio
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import small_rock
 from matplotlib.collections import PolyCollection
 
 import gbmpp
 from gbmpp.engine import CrackFamily, CrackMode, read_h5_annotated, write_h5
-from gbmpp.genesis.specimen import make_specimen
 from gbmpp.io import vtk
-from gbmpp.io.columns import CRACK_UNITS, HISTORY_UNITS, SPECIMEN_UNITS
-from gbmpp.protocols import ucs
+from gbmpp.io.columns import CRACK_UNITS, FRAGMENT_UNITS, HISTORY_UNITS, SPECIMEN_UNITS
 
 DOCS = Path(__file__).resolve().parents[2] / "docs" / "vocabulary.md"
 
 
 @pytest.fixture(scope="module")
-def saved(tmp_path_factory):
-    spec = make_specimen(small_rock(), width=0.02, height=0.04, seed=3)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # a coarse, fast test: its numerics notes do not matter
-        res = ucs(spec, strain_rate=4.0)
+def saved(tmp_path_factory, ucs_result):
+    res = ucs_result
     out = tmp_path_factory.mktemp("ucs")
     res.save(out, report=False)
     return res, out
@@ -64,7 +57,7 @@ def test_specimen_record_holds_the_grains(saved):
     assert rec.outline.kind == "rectangle" and rec.outline.width == res.specimen.outline.width
     assert rec.rock == res.specimen.rock  # the full rock, from the summary's rock_parameters
     fig = gbmpp.load(out).figure()  # the report's crack map over the stored grains
-    crack_map = fig.axes[3]
+    crack_map = next(a for a in fig.axes if a.get_title().startswith("crack map"))
     polys = [c for c in crack_map.collections if isinstance(c, PolyCollection)]
     assert len(polys) == 1 and len(polys[0].get_paths()) == rec.grains.n_grains
 
@@ -85,7 +78,13 @@ def test_xarray_has_coordinates_and_units(saved):
 def test_every_dataset_carries_its_unit(saved):
     _, out = saved
     data, attrs, per_dataset = read_h5_annotated(out / "results.h5")
-    tables = {"history": HISTORY_UNITS, "cracks": CRACK_UNITS, "specimen": SPECIMEN_UNITS}
+    tables = {
+        "history": HISTORY_UNITS,
+        "cracks": CRACK_UNITS,
+        "specimen": SPECIMEN_UNITS,
+        "fragments": FRAGMENT_UNITS,
+    }
+    assert "fragments/area" in data
     for name in data:
         group, column = name.split("/", 1)
         assert per_dataset[name] == {"units": tables[group][column]}, name

@@ -10,18 +10,10 @@ from pathlib import Path
 import jsonschema
 import numpy as np
 import pytest
-from conftest import small_rock
+from conftest import SIGMA3, small_rock
 
 from gbmpp.genesis.specimen import make_specimen
-from gbmpp.protocols import biaxial, brazilian, ucs
-
-SIGMA3 = 10e6
-
-
-@pytest.fixture(scope="module")
-def disc_result():
-    spec = make_specimen(small_rock(), shape="disc", diameter=0.03, seed=5)
-    return brazilian(spec)  # 0.5 /s: the 95th-percentile imbalance is 0.7 % (1.6 % at 1 /s)
+from gbmpp.protocols import biaxial, ucs
 
 
 def test_brazilian_strength_is_2p_over_pi_d_t(disc_result):
@@ -48,14 +40,6 @@ def test_protocols_refuse_the_wrong_shape(disc_result):
         ucs(disc_result.specimen)
     with pytest.raises(ValueError, match="rectangular specimen"):
         biaxial(disc_result.specimen, SIGMA3)
-
-
-@pytest.fixture(scope="module")
-def biaxial_result():
-    spec = make_specimen(small_rock(), width=0.02, height=0.04, seed=2)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return biaxial(spec, SIGMA3, strain_rate=2.0)
 
 
 def test_biaxial_servo_holds_the_confinement(biaxial_result):

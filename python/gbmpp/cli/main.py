@@ -33,7 +33,7 @@ from gbmpp.genesis import DEFAULT_DIAMETER, Specimen, make_specimen
 from gbmpp.io import TestResult, load_specimen, save_specimen
 from gbmpp.protocols import protocol, read_checkpoint, resume
 from gbmpp.protocols.ucs import DEFAULT_DAMPING, DEFAULT_SAFETY, DEFAULT_STRAIN_RATE
-from gbmpp.viz import plot_report, plot_specimen
+from gbmpp.viz import plot_report, plot_specimen, write_report_html
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -110,7 +110,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--checkpoint-every", type=positive, default=600.0, help="seconds between checkpoints"
     )
-    p = sub.add_parser("report", help="re-draw report.png from a test's output directory")
+    p = sub.add_parser(
+        "report", help="re-draw report.png and report.html from a test's output directory"
+    )
     p.add_argument("dir", type=Path, help="the test's output directory")
     demo.add_arguments(sub.add_parser("demo", help="the LdB granite UCS test (make demo)"))
     studies.add_parsers(sub, thread_count)
@@ -173,7 +175,9 @@ def _run(args: argparse.Namespace) -> int:
         return _rerun(args)
     if args.command == "report":
         res = TestResult.load(args.dir)
-        print(plot_report(res, args.dir / "report.png"))
+        png = plot_report(res, args.dir / "report.png")
+        print(png)
+        print(write_report_html(res, args.dir / "report.html", png.read_bytes()))
         return 0
     if args.command == "resume":
         state = read_checkpoint(args.dir / "checkpoint.h5", threads=args.threads)

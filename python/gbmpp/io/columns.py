@@ -60,9 +60,18 @@ SPECIMEN_UNITS: dict[str, str] = {
 }
 
 
+# results.h5's fragments/ group: the pieces left at the end (gbmpp.analysis.fragments)
+FRAGMENT_UNITS: dict[str, str] = {"area": "m2"}  # (F,) in-plane area per fragment
+
+
 def units(group: str, name: str) -> str:
     """The unit of column `name` of results.h5 group `group` ("" when it is not documented)."""
-    table = {"history": HISTORY_UNITS, "cracks": CRACK_UNITS, "specimen": SPECIMEN_UNITS}
+    table = {
+        "history": HISTORY_UNITS,
+        "cracks": CRACK_UNITS,
+        "specimen": SPECIMEN_UNITS,
+        "fragments": FRAGMENT_UNITS,
+    }
     return table.get(group, {}).get(name, "")
 
 

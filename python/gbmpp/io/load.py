@@ -43,7 +43,8 @@ class LoadedResult:
     sample, the columns of docs/vocabulary.md ("A test's history"), counts as int64; cracks: one
     row per crack, ``family`` and ``mode`` categorical by their names (CrackFamily, CrackMode);
     specimen: the rock, outline, grain polygons and discs (None for a folder written before
-    results.h5 held them); units: each column's unit per frame (io.columns)."""
+    results.h5 held them); fragments: the fragments' areas at the end (None as for the
+    specimen); units: each column's unit per frame (io.columns)."""
 
     path: Path
     summary: dict[str, Any]
@@ -52,6 +53,7 @@ class LoadedResult:
     specimen: SpecimenRecord | None
     warnings: list[str] = field(default_factory=list)
     units: dict[str, dict[str, str]] = field(default_factory=dict)
+    fragments: np.ndarray | None = None  # (F,) fragment areas at the end, m², largest first
     _result: TestResult | None = field(default=None, repr=False)
 
     def to_xarray(self) -> Any:
@@ -91,6 +93,7 @@ def load(out: str | Path) -> LoadedResult:
         specimen=res.specimen if isinstance(res.specimen, SpecimenRecord) else None,
         warnings=list(res.warnings),
         units={"history": dict(HISTORY_UNITS), "cracks": dict(CRACK_UNITS)},
+        fragments=res.fragments,
         _result=res,
     )
 

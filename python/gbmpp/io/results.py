@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from gbmpp.analysis.fragments import snapshot_fragments
 from gbmpp.engine import read_h5, write_h5
 from gbmpp.genesis import Specimen
 from gbmpp.io import vtk
@@ -24,6 +25,7 @@ from gbmpp.io.specimen_record import (
     read_specimen_record,
     specimen_datasets,
 )
+from gbmpp.viz.html import write_report_html
 from gbmpp.viz.report import plot_report
 
 
@@ -51,8 +53,15 @@ class TestResult:
     specimen: Specimen | SpecimenRecord | None = None
     warnings: list[str] = field(default_factory=list)
     snapshots: list[tuple[float, dict[str, np.ndarray]]] = field(default_factory=list)
+    # (F,) the in-plane areas of the fragments at the end of the test, m², largest first
+    # (gbmpp.analysis.fragments); from the last snapshot, or as results.h5 stored them
+    fragments: np.ndarray | None = None
 
     __test__ = False  # not a pytest class
+
+    def __post_init__(self) -> None:
+        if self.fragments is None and self.snapshots:
+            self.fragments = snapshot_fragments(self.snapshots[-1][1])
 
     def save(self, out: str | Path, report: bool = True) -> Path:
         out = Path(out)
@@ -64,7 +73,8 @@ class TestResult:
         if self.snapshots:
             write_vtk(out / "vtk", self.snapshots, self.cracks, self.history)
         if report:
-            plot_report(self, out / "report.png")
+            png = plot_report(self, out / "report.png")
+            write_report_html(self, out / "report.html", png.read_bytes())
         return out
 
     def write_h5(self, path: str | Path) -> Path:
@@ -76,6 +86,8 @@ class TestResult:
             {f"history/{k}": stored(k, v, HISTORY_INTEGERS) for k, v in self.history.items()}
         )
         data.update({f"cracks/{k}": stored(k, v, CRACK_INTEGERS) for k, v in self.cracks.items()})
+        if self.fragments is not None:
+            data["fragments/area"] = np.asarray(self.fragments, dtype=float)
         attrs = {"summary": json.dumps(_jsonable(self.summary)), "format": "gbmpp results 1"}
         if isinstance(self.specimen, Specimen):
             data.update(specimen_datasets(self.specimen))
@@ -97,7 +109,8 @@ class TestResult:
         cracks = {k.split("/", 1)[1]: v for k, v in data.items() if k.startswith("cracks/")}
         history = upgrade_history(history)
         summary = upgrade_summary(json.loads(attrs["summary"]), history)
-        return cls(summary, history, cracks, read_specimen_record(data, attrs, summary))
+        specimen = read_specimen_record(data, attrs, summary)
+        return cls(summary, history, cracks, specimen, fragments=data.get("fragments/area"))
 
     @classmethod
     def load(cls, out: str | Path) -> TestResult:
@@ -123,7 +136,7 @@ class TestResult:
             else:
                 summary = upgrade_summary(summary, res.history)
                 _check_summary(summary, out / "summary.json")
-                return cls(summary, res.history, res.cracks, res.specimen)
+                return cls(summary, res.history, res.cracks, res.specimen, fragments=res.fragments)
         try:
             history = _read_csv(out / "history.csv")
             cracks = _read_csv(out / "cracks.csv")
