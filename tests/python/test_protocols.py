@@ -14,6 +14,7 @@ from conftest import SIGMA3, small_rock
 
 from gbmpp.genesis.specimen import make_specimen
 from gbmpp.protocols import biaxial, ucs
+from gbmpp.protocols.eta import steps_left
 
 
 def test_brazilian_strength_is_2p_over_pi_d_t(disc_result):
@@ -148,3 +149,25 @@ def test_every_test_has_the_same_keys(disc_result, biaxial_result):
         assert keys[0] == keys[1] == keys[2], table  # the same keys, in the same order
     assert isinstance(ucs_summary["thresholds"]["peak_index"], int)
     assert math.isnan(ucs_summary["tensile_strength_pa"]) and ucs_summary["confinement_pa"] == 0.0
+
+
+def test_steps_left_before_and_after_the_peak():
+    """Closed forms: a linear rise gives the steps to max_strain (a bound); a linear fall
+    after the peak, the steps for the stress to reach stop_fraction × peak."""
+    steps = [0.0, 100.0, 200.0, 300.0]
+    strain = [0.0, 1e-3, 2e-3, 3e-3]
+    assert steps_left(steps, strain, [0.0, 50e6, 100e6, 150e6], stop_fraction=0.8,
+                      max_strain=0.01) == (700, True)  # fmt: skip
+    # the peak 200 MPa at step 300, then 2 MPa per 100 steps: 190 → 160 MPa needs 1,500 steps
+    steps = [100.0 * i for i in range(10)]
+    strain = [1e-3 * i for i in range(10)]
+    stress = [0, 100e6, 150e6, 200e6, 198e6, 196e6, 194e6, 192e6, 190e6, 188e6]
+    stress[4:] = [200e6 - 2e6 * (i - 3) for i in range(4, 10)]
+    left = steps_left(steps, strain, stress, stop_fraction=0.8, max_strain=0.02)
+    assert left == (round((stress[-1] - 160e6) / 2e4), False)
+    # a window that still holds the peak is not "after the peak": the bound again
+    assert steps_left(steps[:6], strain[:6], stress[:6], stop_fraction=0.8, max_strain=0.02)[1]
+    assert steps_left([0.0], [0.0], [0.0], stop_fraction=0.8, max_strain=0.02) is None
+    assert (
+        steps_left([0.0, 10.0], [0.0, 0.0], [0.0, 1.0], stop_fraction=0.8, max_strain=0.02) is None
+    )

@@ -10,6 +10,7 @@ from tqdm import tqdm
 from gbmpp.engine import SimulationError
 from gbmpp.io.vtk import snapshot
 from gbmpp.protocols.control import Control
+from gbmpp.protocols.eta import steps_left
 from gbmpp.protocols.platens import Loading
 from gbmpp.protocols.state import TestState
 
@@ -63,6 +64,7 @@ def drive(
                 pending.pop(0)
             s = row["axial_stress"]
             peak = max(peak, s)
+            _estimate(bar, load.history, label, stop_fraction, max_strain)
             bar.set_postfix(stress_mpa=f"{s / 1e6:.1f}", strain=f"{row['axial_strain']:.2e}")
             # after enough samples to analyse (a seating blip at the start is not a peak)
             if len(load.history["step"]) >= MIN_SAMPLES and s < stop_fraction * peak:
@@ -79,3 +81,21 @@ def drive(
         sim.set_wall_velocity(load.bottom, (0.0, 0.0))
         sim.set_wall_velocity(load.top, (0.0, 0.0))
     return reason
+
+
+def _estimate(
+    bar: tqdm, history: dict[str, list[float]], label: str, stop_fraction: float, max_strain: float
+) -> None:
+    """The bar's total (so its ETA) from steps_left: "≤" in its label while it is a bound."""
+    if bar.disable:
+        return
+    left = steps_left(
+        history["step"],
+        history["axial_strain"],
+        history["axial_stress"],
+        stop_fraction=stop_fraction,
+        max_strain=max_strain,
+    )
+    if left is not None:
+        bar.total = bar.n + left[0]
+        bar.set_description(f"{label} (total ≤ max strain)" if left[1] else label, refresh=False)
