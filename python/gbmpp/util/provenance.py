@@ -7,6 +7,7 @@ time."""
 from __future__ import annotations
 
 import datetime
+import importlib
 import platform
 import sys
 from importlib import metadata
@@ -15,6 +16,32 @@ from typing import Any
 from gbmpp._version import __version__
 
 PACKAGES = ("numpy", "scipy", "matplotlib")  # the Python packages behind genesis and analysis
+
+
+def cpu_name() -> str:
+    """The CPU's model name (Linux: /proc/cpuinfo), else platform.processor(), else ""."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor()
+
+
+def numpy_simd() -> list[str]:
+    """The SIMD dispatch targets numpy uses in this process (its baseline not counted; the ones
+    NPY_DISABLE_CPU_FEATURES turned off left out). numpy keeps them in a private module, named
+    numpy._core since 2.0 and numpy.core before: [] when neither is there."""
+    for name in ("numpy._core._multiarray_umath", "numpy.core._multiarray_umath"):
+        try:
+            umath = importlib.import_module(name)
+        except ImportError:
+            continue
+        features = getattr(umath, "__cpu_features__", {})
+        return [f for f in getattr(umath, "__cpu_dispatch__", ()) if features.get(f)]
+    return []
 
 
 def run_record(threads: int, commit: str) -> dict[str, Any]:
@@ -33,6 +60,11 @@ def run_record(threads: int, commit: str) -> dict[str, Any]:
         "packages": versions,
         "platform": platform.platform(),
         "machine": platform.machine(),
+        # what can change the last digits between machines with the same packages: the CPU,
+        # numpy's SIMD dispatch on it, the C library's version (README, "Reproducibility")
+        "cpu": cpu_name(),
+        "numpy_simd": numpy_simd(),
+        "libc": " ".join(platform.libc_ver()).strip(),
         "threads": int(threads),
         "argv": list(sys.argv),
         "finished_utc": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
