@@ -19,7 +19,7 @@ PACKAGES = ("numpy", "scipy", "matplotlib")  # the Python packages behind genesi
 
 
 def cpu_name() -> str:
-    """The CPU's model name (Linux: /proc/cpuinfo), else platform.processor(), else ""."""
+    """The CPU's model name (Linux: /proc/cpuinfo), else platform.processor() or the machine."""
     try:
         with open("/proc/cpuinfo") as f:
             for line in f:
@@ -27,7 +27,7 @@ def cpu_name() -> str:
                     return line.split(":", 1)[1].strip()
     except OSError:
         pass
-    return platform.processor()
+    return platform.processor() or platform.machine()
 
 
 def numpy_simd() -> list[str]:
