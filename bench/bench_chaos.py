@@ -46,6 +46,9 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, nargs="+", default=[201, 202])
     ap.add_argument("--rate", type=float, default=2.0, help="ε̇ before the perturbation, 1/s")
     ap.add_argument("--k", type=int, default=3, help="largest k of ε̇ × (1 + k·1e-9)")
+    ap.add_argument(
+        "--from-k", type=int, default=0, help="smallest k (1: k = 0 is a row already measured)"
+    )
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--cache", default="bench/.cache/packings")
     ap.add_argument("--out", default="chaos.csv")
@@ -63,7 +66,7 @@ def main() -> None:
             labels={"k": k, "strain_rate": args.rate * (1 + k * 1e-9)},
         )
         for seed in args.seeds
-        for k in range(args.k + 1)
+        for k in range(args.from_k, args.k + 1)
     ]
     rows = run_local(tasks, workers=args.workers, threads=1, packing_cache=args.cache)
     with open(args.out, "w", newline="") as f:

@@ -57,7 +57,7 @@ class Recorder(Control):
 
 def memory(args: argparse.Namespace) -> None:
     spec = make_specimen(small_rock(), width=0.02, height=0.04, seed=3, threads=args.threads)
-    rec = Recorder(checkpoint=args.dir / "long.h5", every_s=1e9, every_chunks=500)
+    rec = Recorder(checkpoint=args.dir / "long.h5", every_s=1e9, every_chunks=args.every)
     print(f"before the test: RSS {rss_mb():.1f} MB, {spec.sim.n_particles} discs")
     t0 = time.perf_counter()
     with warnings.catch_warnings():
@@ -104,11 +104,15 @@ def main() -> None:
     ap.add_argument("--part", choices=("memory", "checkpoint"), required=True)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--rate", type=float, default=0.04, help="the memory part's ε̇, 1/s")
+    ap.add_argument("--every", type=int, default=500, help="chunks between checkpoints")
     ap.add_argument("--dir", type=Path, default=Path("/tmp/gbmpp-long"))
     args = ap.parse_args()
     args.dir.mkdir(parents=True, exist_ok=True)
     print(header(f"{args.threads} threads, gbmpp {gbmpp.__version__}"))
-    memory(args) if args.part == "memory" else checkpoint(args)
+    if args.part == "memory":
+        memory(args)
+    else:
+        checkpoint(args)
 
 
 if __name__ == "__main__":
