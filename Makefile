@@ -26,7 +26,8 @@ test-deps: deps
 	  apt-cache show $$p >/dev/null 2>&1 || apt-get update -qq; \
 	  if apt-cache show $$p >/dev/null 2>&1; then \
 	    echo "installing Debian package: $$p"; \
-	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$p; \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$p || \
+	      echo "note: $$p did not install: the report.html browser test is skipped"; \
 	  else echo "note: no Debian package $$p here: the report.html browser test is skipped"; fi; \
 	done
 

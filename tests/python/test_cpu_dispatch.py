@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gbmpp.util.provenance import numpy_simd
+from gbmpp.util.provenance import numpy_simd, run_record
 
 HERE = Path(__file__).resolve().parent
 FOUND = numpy_simd()
@@ -61,8 +61,10 @@ def test_specimen_and_result_do_not_depend_on_numpys_dispatch(tmp_path):
 
 
 def test_the_run_record_names_the_dispatch_in_use():
-    code = "from gbmpp.util.provenance import numpy_simd; print(' '.join(numpy_simd()))"
+    code = "from gbmpp.util.provenance import numpy_simd, run_record; print(' '.join(numpy_simd()))"
     env = {**os.environ, "NPY_DISABLE_CPU_FEATURES": " ".join(FOUND)}
     off = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
     assert off.returncode == 0 and off.stdout.split() == []
     assert all(isinstance(f, str) for f in FOUND)
+    run = run_record(1, "abc")  # every summary's run record carries them
+    assert run["numpy_simd"] == FOUND and run["libc"].startswith("glibc") and run["cpu"]

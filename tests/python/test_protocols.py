@@ -158,15 +158,16 @@ def test_steps_left_before_and_after_the_peak():
     strain = [0.0, 1e-3, 2e-3, 3e-3]
     assert steps_left(steps, strain, [0.0, 50e6, 100e6, 150e6], stop_fraction=0.8,
                       max_strain=0.01) == (700, True)  # fmt: skip
-    # the peak 200 MPa at step 300, then 2 MPa per 100 steps: 190 → 160 MPa needs 1,500 steps
+    # the peak 200 MPa at step 300, then 2 MPa per 100 steps: 188 → 160 MPa needs 1,400 steps
     steps = [100.0 * i for i in range(10)]
     strain = [1e-3 * i for i in range(10)]
     stress = [0, 100e6, 150e6, 200e6, 198e6, 196e6, 194e6, 192e6, 190e6, 188e6]
     stress[4:] = [200e6 - 2e6 * (i - 3) for i in range(4, 10)]
     left = steps_left(steps, strain, stress, stop_fraction=0.8, max_strain=0.02)
-    assert left == (round((stress[-1] - 160e6) / 2e4), False)
-    # a window that still holds the peak is not "after the peak": the bound again
-    assert steps_left(steps[:6], strain[:6], stress[:6], stop_fraction=0.8, max_strain=0.02)[1]
+    assert left == (1400, False)
+    # a window that still holds the peak (samples 2…7 with the peak at 3) is not "after the
+    # peak": the bound again
+    assert steps_left(steps[:8], strain[:8], stress[:8], stop_fraction=0.8, max_strain=0.02)[1]
     assert steps_left([0.0], [0.0], [0.0], stop_fraction=0.8, max_strain=0.02) is None
     assert (
         steps_left([0.0, 10.0], [0.0, 0.0], [0.0, 1.0], stop_fraction=0.8, max_strain=0.02) is None

@@ -24,7 +24,8 @@ from gbmpp.viz import report_figure, report_html
 from gbmpp.viz.html import flatten, format_value, summary_unit
 
 VOCABULARY = Path(__file__).resolve().parents[2] / "docs" / "vocabulary.md"
-CHROMIUM = shutil.which("chromium-headless-shell") or shutil.which("chromium")
+# Debian's package only: Ubuntu's chromium is a snap, whose private /tmp cannot open pytest's files
+CHROMIUM = shutil.which("chromium-headless-shell")
 
 
 def union_find_areas(radii, a, b, intact):
@@ -84,11 +85,15 @@ def test_crack_rate_against_the_closed_form():
     peak = 300
     centres, rate = crack_rate(strain, stress, cracks, peak, bins=10)
     assert centres == pytest.approx((np.arange(10) + 0.5) / 10)
-    level = 0.5 * (stress[1:] + stress[:-1]) / stress[peak]
+    # interval i (samples i, i + 1) has mid stress (i + ½)/300 σ_peak: bin k holds i = 30k…30k+29
     for k in range(10):
-        mine = np.flatnonzero(np.clip((level * 10).astype(int), 0, 9) == k)
-        first, last = strain[mine[0]], strain[mine[-1] + 1]
+        first, last = strain[30 * k], strain[30 * k + 30]
         assert rate[k] == pytest.approx(a * (first + last), rel=1e-9)
+    # a NaN sample (a failed run's last row) leaves its two intervals out, with no warning
+    broken = stress.copy()
+    broken[150] = np.nan
+    _, with_nan = crack_rate(strain, broken, cracks, peak, bins=10)
+    assert with_nan[0] == pytest.approx(rate[0]) and np.all(np.isfinite(with_nan))
     # only samples to the peak count: with the peak at sample 100 the top bin holds the
     # intervals of mid stress 0.905…0.995 σ_peak, samples 90 to 100, and nothing past them
     _, early = crack_rate(strain, stress, cracks, 100, bins=10)
@@ -134,8 +139,13 @@ def test_every_report_draws_its_cracks_and_fragments(which, request):
 
 
 def test_biaxial_report_draws_the_deviator(biaxial_result):
-    h = biaxial_result.history
-    main = report_figure(biaxial_result).axes[0]
+    h, th = biaxial_result.history, biaxial_result.summary["thresholds"]
+    fig = report_figure(biaxial_result)
+    onset = [ln for ln in _axes(fig, "cracking rate").lines if ln.get_label().startswith("onset")]
+    sigma3 = biaxial_result.summary["confinement_pa"]  # the onset on the deviator's scale
+    expected = (th["ci_crack_fraction"] - sigma3) / (th["peak_stress"] - sigma3)
+    assert onset[0].get_xdata()[0] == pytest.approx(expected)
+    main = fig.axes[0]
     assert "σ1 − σ3" in main.get_ylabel()
     assert main.lines[0].get_ydata() == pytest.approx(
         (h["axial_stress"] - h["lateral_stress"]) / 1e6
@@ -150,6 +160,17 @@ def test_brazilian_report_marks_the_split_and_the_maximum(disc_result):
     d = h["axial_strain"] * 0.03 * 1e3
     assert marks["BTS"].get_xydata()[0] == pytest.approx([d[split], s["tensile_strength_pa"] / 1e6])
     assert marks["maximum"].get_xydata()[0] == pytest.approx([d[top], s["max_stress_pa"] / 1e6])
+    force_axis = [a for a in report_figure(disc_result).axes if "platen force" in a.get_ylabel()]
+    lo, hi = force_axis[0].get_ylim()  # kN, the stress axis × πDt/2
+    stress_lo, stress_hi = main.get_ylim()
+    kn_per_mpa = s["peak_force_n"] / 1e3 / (s["tensile_strength_pa"] / 1e6)
+    assert (lo, hi) == pytest.approx((stress_lo * kn_per_mpa, stress_hi * kn_per_mpa))
+    reduced = TestResult(
+        {k: v for k, v in s.items() if k not in ("specimen", "peak_force_n", "steps")},
+        h,
+        disc_result.cracks,
+    )
+    assert report_figure(reduced) is not None  # no diameter, force or steps: drawn without them
     words = []  # every title, axis label and legend entry: no UCS threshold on a Brazilian test
     for a in report_figure(disc_result).axes:
         words += [a.get_title(), a.get_xlabel(), a.get_ylabel()]
@@ -218,6 +239,14 @@ def test_report_html_holds_every_summary_value_with_its_unit(which, request):
             assert rows[path][1] == vocab[path], path
         elif path in vocab and vocab[path] == "–":
             assert rows[path][1] == "–", path
+    # the units the vocabulary gives in its descriptions, as `.name` (unit)
+    args = VOCABULARY.read_text().split("| `protocol_arguments` |", 1)[1].split("\n", 1)[0]
+    described = dict(re.findall(r"`\.([a-z_]+)` \(([^)]+)\)", args))
+    assert {"strain_rate", "confinement", "servo_vmax"} <= described.keys()
+    for name, unit in described.items():
+        path = f"protocol_arguments.{name}"
+        if path in rows and unit in ("Pa", "1/s", "m/s"):
+            assert rows[path][1] == unit, path
     runs = {r[0]: r[1] for r in page.tables["run"] if r}
     assert runs["gbmpp_version"] == res.summary["run"]["gbmpp_version"]
     key = {r[0]: r[1] for r in page.tables["key-figures"] if r}
@@ -227,7 +256,8 @@ def test_report_html_holds_every_summary_value_with_its_unit(which, request):
 
 def _chromium(path: Path) -> tuple[str, str]:
     out = subprocess.run(
-        [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--enable-logging=stderr",
+        [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+         "--enable-logging=stderr",
          "--v=0", "--virtual-time-budget=5000", "--dump-dom", path.as_uri()],
         capture_output=True, text=True, timeout=120, check=True,
     )  # fmt: skip

@@ -36,6 +36,8 @@ def crack_rate(
     d_strain = np.diff(strain[sl])
     d_cracks = np.diff(cracks[sl])
     level = 0.5 * (stress[sl][1:] + stress[sl][:-1]) / peak
+    ok = np.isfinite(level) & np.isfinite(d_strain) & np.isfinite(d_cracks)  # NaN: no bin
+    level, d_strain, d_cracks = level[ok], d_strain[ok], d_cracks[ok]
     k = np.clip((level * bins).astype(int), 0, bins - 1)
     strain_sum = np.bincount(k, weights=d_strain, minlength=bins)
     crack_sum = np.bincount(k, weights=d_cracks, minlength=bins)

@@ -21,6 +21,7 @@ from gbmpp.engine import CrackFamily, CrackMode
 from gbmpp.io.columns import (
     CRACK_INTEGERS,
     CRACK_UNITS,
+    FRAGMENT_UNITS,
     HISTORY_INTEGERS,
     HISTORY_UNITS,
     stored,
@@ -92,7 +93,11 @@ def load(out: str | Path) -> LoadedResult:
         cracks=_crack_frame(res.cracks),
         specimen=res.specimen if isinstance(res.specimen, SpecimenRecord) else None,
         warnings=list(res.warnings),
-        units={"history": dict(HISTORY_UNITS), "cracks": dict(CRACK_UNITS)},
+        units={
+            "history": dict(HISTORY_UNITS),
+            "cracks": dict(CRACK_UNITS),
+            "fragments": dict(FRAGMENT_UNITS),
+        },
         fragments=res.fragments,
         _result=res,
     )

@@ -44,12 +44,19 @@ KEY_FIGURES = (
 )
 
 
+# the protocol arguments that carry a unit (docs/vocabulary.md, protocol_arguments)
+PROTOCOL_UNITS = {"strain_rate": "1/s", "confinement": "Pa", "servo_vmax": "m/s"}
+
+
 def summary_unit(path: str) -> str:
     """The unit of the summary value at dotted `path` (docs/vocabulary.md's names: a key ending
     _pa is in Pa, _m in m, _n in N, _s in s, _per_s in 1/s; a thresholds entry in Pa unless it is
-    ν or a sample index); "–" for a pure number, a count or a text."""
+    ν or a sample index; a protocol argument as PROTOCOL_UNITS); "–" for a pure number, a count
+    or a text."""
     head, _, leaf = path.rpartition(".")
     name = leaf or path
+    if head == "protocol_arguments":
+        return PROTOCOL_UNITS.get(name, "–")
     if head == "thresholds":
         return "–" if name.startswith("nu") or name.endswith("_index") else "Pa"
     for suffix, unit in (("_per_s", "1/s"), ("_pa", "Pa"), ("_m", "m"), ("_n", "N"), ("_s", "s")):
@@ -105,9 +112,9 @@ def report_html(res: Result, png: bytes | None = None) -> str:
         png = buf.getvalue()
     title = f"gbmpp {s.get('test')}: {s.get('rock')}, seed {s.get('seed')}"
     key = [
-        (label, format_value(s[k] * scale if isinstance(s.get(k), int | float) else s.get(k)), unit)
+        (label, format_value(s[k] * scale if scale != 1.0 else s[k]), unit)  # counts stay ints
         for k, label, scale, unit in KEY_FIGURES
-        if k in s and format_value(s[k]) != "–"
+        if isinstance(s.get(k), int | float) and format_value(s[k]) != "–"
     ]
     run = dict(s.get("run") or {})
     main = {k: v for k, v in s.items() if k not in ("run", "rock_parameters")}

@@ -27,8 +27,10 @@ def compression_figure(res: Result) -> Figure:
     biaxial = s.get("test") == "biaxial"
     sigma3 = float(s.get("confinement_pa") or 0.0) if biaxial else 0.0
     ea, el, ev = h["axial_strain"] * 1e3, h["lateral_strain"] * 1e3, h["volumetric_strain"] * 1e3
-    lateral = np.asarray(h.get("lateral_stress", np.zeros_like(ea)), dtype=float)
+    lateral = np.asarray(h.get("lateral_stress", np.zeros_like(ea)), dtype=float)  # (S,) σ3, Pa
+    # (S,) the stress drawn, Pa: σ1, or a biaxial test's deviator σ1 − σ3
     stress = h["axial_stress"] - lateral if biaxial else h["axial_stress"]
+    at = " (σ1)" if biaxial else ""  # a biaxial threshold's label gives its σ1, drawn at σ1 − σ3
     fig = Figure(figsize=(17, 8.5))
     ax = layout(fig)
     a = ax["main"]
@@ -39,7 +41,11 @@ def compression_figure(res: Result) -> Figure:
         v = th.get(key)
         if v is not None and np.isfinite(v):
             a.axhline(
-                (v - sigma3) / 1e6, color=colour, lw=0.8, ls="--", label=f"{name} {v / 1e6:.0f} MPa"
+                (v - sigma3) / 1e6,
+                color=colour,
+                lw=0.8,
+                ls="--",
+                label=f"{name} {v / 1e6:.0f} MPa{at}",
             )
     lo, hi = th.get("elastic_low", np.nan), th.get("elastic_high", np.nan)
     if lo is not None and hi is not None and np.isfinite(lo) and np.isfinite(hi):
@@ -51,7 +57,9 @@ def compression_figure(res: Result) -> Figure:
     if biaxial:
         title += f" at σ3 {sigma3 / 1e6:.1f} MPa"
     if th.get("E") is not None and np.isfinite(th["E"]):
-        title += f", E {th['E'] / 1e9:.1f} GPa, ν {th['nu']:.3f}"
+        title += f", E {th['E'] / 1e9:.1f} GPa"
+    if th.get("nu") is not None and np.isfinite(th["nu"]):
+        title += f", ν {th['nu']:.3f}"
     a.set_title(title, fontsize=9)
     a.legend(fontsize=6)
     a = ax["second"]
@@ -59,7 +67,7 @@ def compression_figure(res: Result) -> Figure:
     a.set_xlabel("axial strain [10⁻³]")
     a.set_ylabel("volumetric strain ε_a + ε_l [10⁻³]")
     a.set_title("volumetric strain (reversal = σcd)", fontsize=9)
-    shared_panels(ax, res, stress, "axial strain [10⁻³]", "σ/σc (σ1 − σ3 over its peak)"
-                  if biaxial else "σ1/σc")  # fmt: skip
+    level_name = "(σ1 − σ3) over its peak" if biaxial else "σ1/σc"
+    shared_panels(ax, res, stress, "axial strain [10⁻³]", level_name, sigma3)
     fig.tight_layout()
     return fig

@@ -71,17 +71,24 @@ def layout(fig: Figure) -> dict[str, Any]:
 
 
 def shared_panels(
-    ax: dict[str, Any], res: Result, stress: np.ndarray, strain_label: str, level_name: str
+    ax: dict[str, Any],
+    res: Result,
+    stress: np.ndarray,
+    strain_label: str,
+    level_name: str,
+    sigma3: float = 0.0,
 ) -> None:
-    """The panels every report has, `stress` the history's stress the rate is binned by."""
+    """The panels every report has. stress: (S,) the history's stress the rate is binned by, Pa
+    (a biaxial test's deviator σ1 − σ3); sigma3: what the summary's σ1 thresholds lose to be on
+    that stress's scale, Pa (the confinement; 0 otherwise)."""
     h, s = res.history, res.summary
     th = s["thresholds"]
     peak = int(th.get("peak_index") or 0)
     panels.cracks_over(ax["cracks"], h["axial_strain"] * 1e3, h, strain_label)
     onset = th.get("ci_crack_fraction")
     level = None
-    if onset is not None and np.isfinite(onset) and th["peak_stress"] > 0:
-        level = onset / th["peak_stress"]
+    if onset is not None and np.isfinite(onset) and th["peak_stress"] > sigma3:
+        level = (onset - sigma3) / (th["peak_stress"] - sigma3)
     panels.rate_before_peak(ax["rate"], h["axial_strain"], stress, h, peak, level_name, level)
     panels.rose(ax["rose"], res.cracks)
     panels.fragment_sizes(ax["fragments"], res.fragments)
