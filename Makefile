@@ -45,7 +45,7 @@ install-test: deps test-deps venv
 	$(PY) -m pip install -q ".[test]"
 
 demo: install
-	$(VENV)/bin/gbmpp demo
+	$(VENV)/bin/gbmpp demo --force
 
 cpp-test: deps
 	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Developer >/dev/null 2>&1 || \

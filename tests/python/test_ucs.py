@@ -331,7 +331,15 @@ def test_demo_takes_the_tests_options(tmp_path, capsys):
     assert s["seed"] == 3 and s["strain_rate_per_s"] == 4.0 and s["run"]["threads"] == 1
     assert s["rock"] == small_rock().name and (out / "report.png").exists()
     assert "UCS test" in capsys.readouterr().out
-    from gbmpp.cli.demo import QUICK_HEIGHT, QUICK_WIDTH  # noqa: PLC0415
+    assert (out / "report.html").exists() and not (out / ".gbmpp.lock").exists()
+    before = (out / "summary.json").read_bytes()
+    # a second demo into the same folder is refused before any work, unless --force
+    assert cli.main([*argv, "--quiet", "--out", str(out)]) == 1
+    assert "--force" in capsys.readouterr().err
+    assert (out / "summary.json").read_bytes() == before
+    from gbmpp.cli.demo import QUICK_HEIGHT, QUICK_WIDTH, default_out  # noqa: PLC0415
+
+    assert default_out(True) != default_out(False)  # --quick does not replace the full demo
 
     # --quick stays above the size note's limit for the demo's preset
     mean = design_heterogeneity(rocks.get("ldb-granite"))["mean_grain_size_m"]

@@ -50,7 +50,15 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument(
         "--threads", type=thread_count, default=None, help="OpenMP threads (default: all)"
     )
-    ap.add_argument("--out", type=Path, default=Path("out/demo"), help="output directory")
+    ap.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        help="output directory (default out/demo; with --quick out/demo-quick)",
+    )
+    ap.add_argument(
+        "--force", action="store_true", help="replace a result already in --out (else refused)"
+    )
     ap.add_argument("--quiet", action="store_true", help="no progress bars")
 
 
@@ -60,8 +68,14 @@ def main(argv: list[str] | None = None) -> None:
     run(ap.parse_args(argv))
 
 
+def default_out(quick: bool) -> Path:
+    """Where the demo writes when --out is not given: the quick demo apart from the full one."""
+    return Path("out/demo-quick" if quick else "out/demo")
+
+
 def run(args: argparse.Namespace) -> None:
     """The demo with the options of add_arguments."""
+    args.out = args.out or default_out(args.quick)
     width, height = (QUICK_WIDTH, QUICK_HEIGHT) if args.quick else (args.width, args.height)
     t0 = time.perf_counter()
     rock = rocks.get(args.rock)

@@ -169,7 +169,12 @@ def _run(args: argparse.Namespace) -> int:
     if args.command == "rock":
         return rock.run(args)
     if args.command == "demo":
-        demo.run(args)
+        args.out = args.out or demo.default_out(args.quick)
+        _claim_output(args.out, args.force, "demo")
+        try:
+            demo.run(args)
+        finally:
+            lock.release(args.out)
         return 0
     if args.command == "rerun":
         return _rerun(args)
