@@ -111,10 +111,10 @@ def run(args: argparse.Namespace) -> None:
     for w in caught:
         print(f"  warning: {w.message}")
     print(
-        f"wrote {args.out}/specimen.png, report.png, summary.json, results.h5, history.csv, "
-        f"cracks.csv, vtk/ ({t2 - t0:.0f} s in all). LdB laboratory: UCS 200 ± 22 MPa, "
-        "E 69 ± 6 GPa, ν 0.26 ± 0.06, σci/σc 0.39–0.47, σcd/σc 0.70–0.80 (the preset against "
-        "them: docs/validation.md)."
+        f"wrote {args.out}/specimen.png, report.png, report.html, summary.json, results.h5, "
+        f"history.csv, cracks.csv, vtk/ ({t2 - t0:.0f} s in all). LdB laboratory: "
+        "UCS 200 ± 22 MPa, E 69 ± 6 GPa, ν 0.26 ± 0.06, σci/σc 0.39–0.47, σcd/σc 0.70–0.80 "
+        "(the preset against them: docs/validation.md)."
     )
 
 
