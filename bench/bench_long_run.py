@@ -1,6 +1,7 @@
 """Long runs (issue 23 step 3). `--part memory`: a cracking UCS test of ~10⁶ steps on a small
-specimen (small_rock of the tests, 20 × 40 mm, 741 discs, ε̇ = 0.04/s) with a checkpoint every
-500 chunks: resident memory, crack count, checkpoint size and write time at each checkpoint.
+specimen (small_rock of the tests, 20 × 40 mm, 741 discs, ε̇ = 0.04/s; or --rate 0.3 --stop
+0.01: loaded on to max_strain 0.02, cracking all the way) with a checkpoint every 500 chunks:
+resident memory, crack count, checkpoint size and write time at each checkpoint.
 `--part checkpoint`: a bonded lattice of 10⁶ discs (bench_step's bonded scene, 1000 × 500
 double rows), stepped 100 steps, then its checkpoint written and read back: size and times.
 
@@ -62,7 +63,7 @@ def memory(args: argparse.Namespace) -> None:
     t0 = time.perf_counter()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        res = ucs(spec, strain_rate=args.rate, control=rec)
+        res = ucs(spec, strain_rate=args.rate, stop_fraction=args.stop, control=rec)
     s = res.summary
     print(f"{s['steps']} steps in {time.perf_counter() - t0:.0f} s, stop {s['stop']}")
     print("| step | cracks | RSS MB | checkpoint MB | write s |")
@@ -104,6 +105,9 @@ def main() -> None:
     ap.add_argument("--part", choices=("memory", "checkpoint"), required=True)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--rate", type=float, default=0.04, help="the memory part's ε̇, 1/s")
+    ap.add_argument(
+        "--stop", type=float, default=0.8, help="the memory part's post-peak stop fraction"
+    )
     ap.add_argument("--every", type=int, default=500, help="chunks between checkpoints")
     ap.add_argument("--dir", type=Path, default=Path("/tmp/gbmpp-long"))
     args = ap.parse_args()
