@@ -23,6 +23,9 @@ from gbmpp.viz import plot_specimen
 
 # --quick: a quarter of the area (about 5,000 discs, 11 mean grain sizes across), same discs
 QUICK_WIDTH, QUICK_HEIGHT = 0.025, 0.05
+# and twice the default rate, to stay under a minute and a half on 2 cores (half the steps; the
+# rate ladder of bench/RESULTS.md puts 2/s's UCS ~2.5 % above 0.25/s's, so 4/s reads higher still)
+QUICK_STRAIN_RATE = 2 * DEFAULT_STRAIN_RATE
 
 
 def add_arguments(ap: argparse.ArgumentParser) -> None:
@@ -38,14 +41,16 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
         "--quick",
         action="store_true",
         help=f"a {QUICK_WIDTH * 1e3:g} × {QUICK_HEIGHT * 1e3:g} mm specimen instead (about a "
-        "quarter of the discs, the same preset): a first look, not the calibrated figures",
+        f"quarter of the discs, the same preset) at {QUICK_STRAIN_RATE:g}/s: a first look, not "
+        "the calibrated figures",
     )
     ap.add_argument("--seed", type=whole, default=1, help="genesis seed (default 1)")
     ap.add_argument(
         "--strain-rate",
         type=positive,
-        default=DEFAULT_STRAIN_RATE,
-        help=f"axial strain rate, 1/s (default {DEFAULT_STRAIN_RATE:g})",
+        default=None,
+        help=f"axial strain rate, 1/s (default {DEFAULT_STRAIN_RATE:g}; with --quick "
+        f"{QUICK_STRAIN_RATE:g})",
     )
     ap.add_argument(
         "--threads", type=thread_count, default=None, help="OpenMP threads (default: all)"
@@ -97,7 +102,8 @@ def run(args: argparse.Namespace) -> None:
     )
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        res = ucs(spec, strain_rate=args.strain_rate, progress=not args.quiet)
+        rate = args.strain_rate or (QUICK_STRAIN_RATE if args.quick else DEFAULT_STRAIN_RATE)
+        res = ucs(spec, strain_rate=rate, progress=not args.quiet)
     res.save(args.out)
     t2 = time.perf_counter()
     s = res.summary
