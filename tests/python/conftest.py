@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import warnings
 from pathlib import Path
 
@@ -137,3 +138,22 @@ def ucs_result():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         return ucs(spec, strain_rate=4.0)
+
+
+VOCABULARY = Path(__file__).resolve().parents[2] / "docs" / "vocabulary.md"
+
+
+def vocabulary_table(title: str, names: str = r"[a-zA-Z_.0-9<>]+") -> dict[str, str]:
+    """docs/vocabulary.md's table under "## title": each `name` of a row's first cell (matching
+    the regex `names`) → its unit cell as written (a row listing several names and units gives
+    the k-th unit to the k-th name, the last unit to the rest)."""
+    body = VOCABULARY.read_text().split(f"## {title}", 1)[1].split("\n## ", 1)[0]
+    out = {}
+    for line in body.splitlines():
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if not line.startswith("| `") or len(cells) < 2:
+            continue
+        units = [u.strip() for u in cells[1].split(",")]
+        for k, name in enumerate(re.findall(f"`({names})`", cells[0])):
+            out[name] = units[min(k, len(units) - 1)]
+    return out

@@ -3,21 +3,17 @@ from results.h5, the CSV fallback, and units on every results.h5 dataset."""
 
 from __future__ import annotations
 
-import re
-from pathlib import Path
-
 import meshio
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import vocabulary_table
 from matplotlib.collections import PolyCollection
 
 import gbmpp
 from gbmpp.engine import CrackFamily, CrackMode, read_h5_annotated, write_h5
 from gbmpp.io import vtk
 from gbmpp.io.columns import CRACK_UNITS, FRAGMENT_UNITS, HISTORY_UNITS, SPECIMEN_UNITS
-
-DOCS = Path(__file__).resolve().parents[2] / "docs" / "vocabulary.md"
 
 
 @pytest.fixture(scope="module")
@@ -110,21 +106,12 @@ def test_csv_fallback_when_results_h5_is_gone_or_damaged(saved, tmp_path):
 
 def test_units_agree_with_the_vocabulary():
     """docs/vocabulary.md's history and crack-log tables against io.columns ("–" is "1")."""
-    text = DOCS.read_text()
 
     def table(title: str) -> dict[str, str]:
-        body = text.split(f"## {title}", 1)[1].split("\n## ", 1)[0]
-        out = {}
-        for line in body.splitlines():
-            cells = [c.strip() for c in line.strip("|").split("|")]
-            if not line.startswith("| `") or len(cells) < 2:
-                continue
-            names = re.findall(r"`([a-z_<>]+)`", cells[0])
-            unit_cells = [u.strip() for u in cells[1].split(",")]
-            for k, name in enumerate(names):
-                unit = unit_cells[min(k, len(unit_cells) - 1)]
-                out[name] = "1" if unit in ("–", "") or "Crack" in unit else unit.split(" ")[0]
-        return out
+        return {
+            name: "1" if unit in ("–", "") or "Crack" in unit else unit.split(" ")[0]
+            for name, unit in vocabulary_table(title, r"[a-z_<>]+").items()
+        }
 
     history = table("A test's history")
     assert history["cracks_<family>_<mode>"] == "1"

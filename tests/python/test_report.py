@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import VOCABULARY, vocabulary_table
 from matplotlib.collections import PathCollection
 from matplotlib.patches import Rectangle
 
@@ -23,7 +24,6 @@ from gbmpp.io.results import TestResult
 from gbmpp.viz import report_figure, report_html
 from gbmpp.viz.html import flatten, format_value, summary_unit
 
-VOCABULARY = Path(__file__).resolve().parents[2] / "docs" / "vocabulary.md"
 # Debian's package only: Ubuntu's chromium is a snap, whose private /tmp cannot open pytest's files
 CHROMIUM = shutil.which("chromium-headless-shell")
 
@@ -209,21 +209,6 @@ class Cells(HTMLParser):
             self.cell.append(data)
 
 
-def vocabulary_units() -> dict[str, str]:
-    """docs/vocabulary.md's summary table: key → unit (the first of a row's units per key)."""
-    body = VOCABULARY.read_text().split("## A test's summary", 1)[1].split("\n## ", 1)[0]
-    out = {}
-    for line in body.splitlines():
-        cells = [c.strip() for c in line.strip("|").split("|")]
-        if not line.startswith("| `") or len(cells) < 2:
-            continue
-        names = re.findall(r"`([a-zA-Z_.0-9]+)`", cells[0])
-        units = [u.strip() for u in cells[1].split(",")]
-        for k, name in enumerate(names):
-            out[name] = units[min(k, len(units) - 1)]
-    return out
-
-
 @pytest.mark.parametrize("which", ["ucs_result", "disc_result"])
 def test_report_html_holds_every_summary_value_with_its_unit(which, request):
     res = request.getfixturevalue(which)
@@ -233,7 +218,7 @@ def test_report_html_holds_every_summary_value_with_its_unit(which, request):
     main = {k: v for k, v in res.summary.items() if k not in ("run", "rock_parameters")}
     for path, value in flatten(main):
         assert rows[path] == [format_value(value), summary_unit(path)], path
-    vocab = vocabulary_units()
+    vocab = vocabulary_table("A test's summary", r"[a-zA-Z_.0-9]+")
     for path in rows:
         if path in vocab and vocab[path] in ("Pa", "m", "N", "s", "1/s"):
             assert rows[path][1] == vocab[path], path
