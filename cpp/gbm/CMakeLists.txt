@@ -14,6 +14,7 @@ add_library(gbm_core STATIC
   lists/rebuild.cpp
   lists/link_rows.cpp
   links/install.cpp
+  io/content_digest.cpp
   io/hdf5_file.cpp
   io/checkpoint.cpp
   io/checkpoint_v1.cpp

@@ -4,8 +4,11 @@
 
 #include <cstdio>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include "gbm/core/errors.hpp"
+#include "gbm/io/content_digest.hpp"
 #include "gbm/io/hdf5_file.hpp"
 
 using namespace gbm;
@@ -48,4 +51,67 @@ TEST(Hdf5File, MissingOrForeignFilesGiveInputErrors) {
   std::ofstream(text) << "plain text";
   EXPECT_THROW(io::read_file(text), InputError);
   std::remove(text.c_str());
+}
+
+// One changed bit anywhere in a value, a unit or the root attributes is found on reading: the
+// file's content digest no longer matches (HDF5's default format checksums no data).
+TEST(Hdf5File, ADamagedValueOrAttributeIsFoundByTheDigest) {
+  io::FileContents c;
+  io::Dataset a;
+  a.shape = {4};
+  a.f64 = {1.0, 2.0, 3.0, 0.123456789012345};
+  a.attributes["units"] = "Pa";
+  c.datasets["history/a"] = a;
+  c.attributes["summary"] = "{\"peak\": 1.5}";
+  const std::string path = testing::TempDir() + "gbm_io_digest.h5";
+  io::write_file(path, c);
+  EXPECT_EQ(io::read_file(path).attributes.count(io::kDigestAttribute), 0u);  // not shown
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const double probe = 0.123456789012345;
+  const std::string needles[] = {std::string(reinterpret_cast<const char*>(&probe), 8), "Pa",
+                                 "peak"};
+  for (const std::string& needle : needles) {
+    const std::size_t at = bytes.find(needle);
+    ASSERT_NE(at, std::string::npos) << needle;
+    std::string damaged = bytes;
+    damaged[at] = static_cast<char>(damaged[at] ^ 0x01);  // one bit
+    const std::string copy = testing::TempDir() + "gbm_io_digest_damaged.h5";
+    std::ofstream(copy, std::ios::binary) << damaged;
+    try {
+      io::read_file(copy);
+      ADD_FAILURE() << "a damaged " << needle.size() << "-byte field was read";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("damaged"), std::string::npos) << e.what();
+    }
+    std::remove(copy.c_str());
+  }
+  c.attributes[io::kDigestAttribute] = "mine";  // the writer's own attribute is refused
+  EXPECT_THROW(io::write_file(path, c), InputError);
+  std::remove(path.c_str());
+}
+
+TEST(Hdf5File, TheDigestCoversNamesShapesAndTypes) {
+  io::FileContents c;
+  io::Dataset a;
+  a.shape = {2};
+  a.f64 = {1.0, 2.0};
+  c.datasets["a"] = a;
+  const std::string base = io::content_digest(c);
+  EXPECT_EQ(base, io::content_digest(c));  // a function of the contents alone
+  EXPECT_EQ(base.rfind("fnv1a64:", 0), 0u);
+  io::FileContents renamed;
+  renamed.datasets["b"] = a;
+  io::FileContents reshaped = c;
+  reshaped.datasets["a"].shape = {1, 2};
+  io::FileContents retyped = c;
+  retyped.datasets["a"].is_int = true;
+  retyped.datasets["a"].i64 = {1, 2};
+  io::FileContents attributed = c;
+  attributed.attributes["x"] = "";
+  for (const auto* other : {&renamed, &reshaped, &retyped, &attributed})
+    EXPECT_NE(io::content_digest(*other), base);
 }

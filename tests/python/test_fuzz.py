@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import numbers
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
@@ -27,7 +26,22 @@ from unittest import mock
 import numpy as np
 import pytest
 import tomli_w
-from hypothesis import HealthCheck, event, given, settings
+from fuzzing import (
+    HUGE_INT,
+    any_float,
+    check_refusal,
+    expect,
+    finite,
+    fuzz_settings,
+    junk,
+    mutate,
+    numbers_in,
+    positive,
+    some_broken,
+    toml_values,
+    wild_number,
+)
+from hypothesis import event, given
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
@@ -55,72 +69,7 @@ EXAMPLES = {
     "specimen_args": 150,
     "cli": 300,
 }
-
-
-def fuzz(name: str) -> settings:
-    # derandomize + no database: CI sees the same examples every run
-    return settings(
-        max_examples=EXAMPLES[name],
-        deadline=None,
-        derandomize=True,
-        database=None,
-        suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
-    )
-
-
-# ----------------------------------------------------------------------------- value strategies
-HUGE_INT = st.integers(min_value=10**309, max_value=10**400)  # beyond the float range
-any_float = st.floats(allow_nan=True, allow_infinity=True)
-junk = st.one_of(
-    st.none(),
-    st.booleans(),
-    st.text(max_size=4),
-    st.lists(st.floats(), max_size=2),
-    st.dictionaries(st.text(max_size=2), st.integers(), max_size=1),
-    st.builds(object),
-    HUGE_INT,
-)
-
-
-def is_real(x: Any) -> bool:
-    """A real number that fits a float (bools are not numbers here)."""
-    if isinstance(x, bool | np.bool_) or not isinstance(x, numbers.Real):
-        return False
-    try:
-        float(x)
-    except OverflowError:
-        return False
-    return True
-
-
-def finite(x: Any) -> bool:
-    return is_real(x) and math.isfinite(float(x))
-
-
-def positive(x: Any) -> bool:
-    return finite(x) and float(x) > 0
-
-
-def check_refusal(err: BaseException, bad: dict[str, tuple[str, ...]]) -> None:
-    """A ValueError whose message names one of the bad fields (each with its accepted words)."""
-    assert isinstance(err, ValueError), f"{type(err).__name__}: {err}"
-    msg = str(err)
-    words = [w for ws in bad.values() for w in ws]
-    assert any(w in msg for w in words), f"{msg!r} names none of {sorted(bad)}"
-
-
-def expect(build: Callable[[], Any], bad: dict[str, tuple[str, ...]]) -> Any:
-    """Run `build`: it must succeed when nothing is bad, else fail naming a bad field."""
-    try:
-        made = build()
-    except ValueError as err:
-        assert bad, f"good input refused: {err}"
-        check_refusal(err, bad)
-        event("refused")
-        return None
-    assert not bad, f"bad {sorted(bad)} accepted: {made!r:.300}"
-    event("accepted")
-    return made
+fuzz = fuzz_settings(EXAMPLES)
 
 
 # ------------------------------------------------------------------------ rock building blocks
@@ -190,20 +139,6 @@ def valid_rocks(draw: st.DrawFn) -> Rock:
 
 
 # ---------------------------------------------------------------------------- rocks: fields
-@st.composite
-def some_broken(
-    draw: st.DrawFn, spec: dict[str, tuple[st.SearchStrategy, st.SearchStrategy]]
-) -> dict[str, Any]:
-    """Field values: good ones, except 0–3 fields drawn from their wild strategy (which may
-    still give a good value: the oracle decides)."""
-    wild = draw(st.sets(st.sampled_from(sorted(spec)), max_size=3))
-    return {k: draw(bad if k in wild else good) for k, (good, bad) in spec.items()}
-
-
-def wild_number(lo: float, hi: float) -> st.SearchStrategy[Any]:
-    return st.one_of(st.sampled_from([0.0, -0.0, -lo, lo, hi, 2 * hi]), any_float, junk)
-
-
 GRAIN_SIZE_SPEC = {
     "d_min": (st.floats(1e-4, 1e-3), wild_number(1e-4, 1e-2)),
     "d_max": (st.floats(1e-3, 1e-2), wild_number(1e-4, 1e-2)),
@@ -403,20 +338,6 @@ def test_random_toml_text(text: str) -> None:
     assert isinstance(rock, Rock)  # a random text that is a whole rock would be a miracle
 
 
-# a value of every TOML type, good and bad
-toml_values = st.one_of(
-    any_float,
-    st.integers(-10, 10),
-    st.integers(-(2**63), 2**63),
-    HUGE_INT,
-    st.booleans(),
-    st.text(max_size=5),
-    st.lists(st.integers(), max_size=2),
-    st.dictionaries(st.sampled_from(["a", "pb_ten"]), st.integers(), max_size=1),
-    st.datetimes(),
-    st.floats(1e-4, 1e-2),
-    st.floats(0.1, 0.4),
-)
 # the words an error may use for a key (beside the key itself)
 RELATED = {
     "minerals": ("fractions",),
@@ -433,18 +354,6 @@ RELATED = {
 }
 
 
-def _leaves(tree: Any, path: tuple = ()) -> list[tuple]:
-    """Every path into a TOML tree: tables, arrays and values."""
-    out = [path] if path else []
-    if isinstance(tree, dict):
-        for k, v in tree.items():
-            out += _leaves(v, (*path, k))
-    elif isinstance(tree, list):
-        for i, v in enumerate(tree):
-            out += _leaves(v, (*path, i))
-    return out
-
-
 def _key_words(path: tuple) -> tuple[str, ...]:
     if path[0] == "notes":  # the notes table is refused whole
         return ("notes",)
@@ -457,23 +366,9 @@ def _key_words(path: tuple) -> tuple[str, ...]:
 def test_structured_toml_with_random_values(rock: Rock, data: st.DataObject) -> None:
     tree = rock.to_dict()
     words: list[str] = []
-    for _ in range(data.draw(st.integers(1, 3))):
-        paths = _leaves(tree)
-        path = data.draw(st.sampled_from(paths))
-        parent = tree
-        for p in path[:-1]:
-            parent = parent[p]
-        what = data.draw(st.sampled_from(["scale", "set", "set", "drop", "add"]))
-        if what == "scale" and type(parent[path[-1]]) is float:  # a nearby, often good value
-            parent[path[-1]] *= data.draw(st.floats(0.5, 2.0))
-        elif what == "add" and isinstance(parent, dict):
-            key = data.draw(st.sampled_from(["zz", "porosityy", "pb_kn", "sj_x"]))
-            parent[key] = 1.0
-            words += [key, *RELATED.get(key, ()), "pb_emod"]  # pb_kn beside pb_emod: both named
-        elif what == "drop":
-            del parent[path[-1]]
-        else:
-            parent[path[-1]] = data.draw(toml_values)
+    for _what, path, added in mutate(tree, data, toml_values, ["zz", "porosityy", "pb_kn", "sj_x"]):
+        if added is not None:  # pb_kn beside pb_emod: both named
+            words += [added, *RELATED.get(added, ()), "pb_emod"]
         words += _key_words(path)
     text = tomli_w.dumps(tree)
     try:
@@ -487,16 +382,8 @@ def test_structured_toml_with_random_values(rock: Rock, data: st.DataObject) -> 
     event("accepted")
     # accepted: every number in it is finite, and it survives another round trip
     assert again == rocks.loads_rock(tomli_w.dumps(again.to_dict()))
-    for value in _numbers(again.to_dict()):
+    for value in numbers_in(again.to_dict()):
         assert math.isfinite(value)
-
-
-def _numbers(tree: Any) -> list[float]:
-    if isinstance(tree, dict):
-        return [x for v in tree.values() for x in _numbers(v)]
-    if isinstance(tree, list):
-        return [x for v in tree for x in _numbers(v)]
-    return [float(tree)] if is_real(tree) else []
 
 
 @fuzz("toml_round_trip")

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "gbm/core/errors.hpp"
+#include "gbm/io/content_digest.hpp"
 
 namespace gbm::io {
 
@@ -149,7 +150,7 @@ namespace {
 // errno error, the library is never left holding a half-written file (which crashed the
 // process at exit when HDF5 wrote to the disk itself), and the temporary file is removed.
 std::vector<char> file_image(const std::string& name, const FileContents& contents,
-                             const std::string& path) {
+                             const std::string& digest, const std::string& path) {
   Handle fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};
   check(H5Pset_fapl_core(fapl.id, std::size_t{1} << 20, 0), "set up the in-memory file", path);
   Handle file{H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id), H5Fclose};
@@ -178,6 +179,7 @@ std::vector<char> file_image(const std::string& name, const FileContents& conten
     write_attributes(ds.id, d.attributes, path);
   }
   write_attributes(file.id, contents.attributes, path);
+  write_attributes(file.id, {{kDigestAttribute, digest}}, path);
   check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), "flush", path);
   const ssize_t size = H5Fget_file_image(file.id, nullptr, 0);
   if (size < 0) fail_input("HDF5 file ", path, ": could not take the file image");
@@ -215,8 +217,10 @@ void write_image(const std::string& tmp, const std::vector<char>& image) {
 
 void write_file(const std::string& path, const FileContents& contents) {
   silence();
+  if (contents.attributes.count(kDigestAttribute))
+    fail_input("HDF5 file ", path, ": the attribute ", kDigestAttribute, " is the writer's own");
   const std::string tmp = path + ".tmp";
-  write_image(tmp, file_image(tmp, contents, path));
+  write_image(tmp, file_image(tmp, contents, content_digest(contents), path));
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int error = errno;
     ::unlink(tmp.c_str());
@@ -241,6 +245,13 @@ FileContents read_file(const std::string& path) {
   if (H5Aiterate2(file.id, H5_INDEX_NAME, H5_ITER_INC, nullptr, visit_attribute, &av) < 0)
     fail_input("HDF5 file ", path, ": ",
                av.error.empty() ? "cannot read its attributes" : av.error);
+  const auto stored = out.attributes.find(kDigestAttribute);
+  if (stored != out.attributes.end()) {  // files written before the digest have none
+    if (stored->second != content_digest(out))
+      fail_input("HDF5 file ", path, " is damaged: its contents do not match the ",
+                 kDigestAttribute, " written with them");
+    out.attributes.erase(stored);
+  }
   return out;
 }
 

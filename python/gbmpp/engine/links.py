@@ -16,6 +16,17 @@ from gbmpp.util.validate import number
 # Every link's stiffness per unit area is given directly (kn, ks in Pa/m) or by the deformability
 # method (emod E* in Pa and kratio κ*: k_n = E*/(R1 + R2), k_s = k_n/κ*, so that the stiffness
 # per contact, k_n·2R̄t, does not change with the disc size). `p` is the PFC prefix (pb, sj, fj).
+def _check_numbers(link: Any, p: str, names: tuple[str, ...]) -> None:
+    """Each of `names` a real number (not None, a bool or a string), and each stiffness a number
+    or None (one of the two pairs is not given), else a ValueError naming the field."""
+    for name in names:
+        number(name, getattr(link, name), "a real number")
+    for name in (f"{p}_kn", f"{p}_ks", f"{p}_emod", f"{p}_kratio"):
+        value = getattr(link, name)
+        if value is not None:
+            number(name, value, "a real number")
+
+
 def _check_stiffness(p: str, what: str, kn: Any, ks: Any, emod: Any, kratio: Any) -> None:
     direct = kn is not None or ks is not None
     deform = emod is not None or kratio is not None
@@ -87,26 +98,13 @@ class ParallelBond:
     pb_mcf: float = 1.0
 
     def __post_init__(self) -> None:
-        for name in (
-            "pb_ten",
-            "pb_coh",
-            "pb_fa",
-            "pb_kn",
-            "pb_ks",
-            "pb_emod",
-            "pb_kratio",
-            "pb_rmul",
-            "pb_mcf",
-        ):
-            value = getattr(self, name)
-            if value is not None:  # a number (not a bool or a string), named if not
-                number(name, value, "a real number")
+        _check_numbers(self, "pb", ("pb_ten", "pb_coh", "pb_fa", "pb_rmul", "pb_mcf"))
         _check_stiffness(
             "pb", "a parallel bond", self.pb_kn, self.pb_ks, self.pb_emod, self.pb_kratio
         )
         for name in ("pb_ten", "pb_coh"):
             value = getattr(self, name)
-            if value is not None and not (math.isfinite(value) and value >= 0.0):
+            if not (math.isfinite(value) and value >= 0.0):
                 raise ValueError(f"{name} = {value} is not allowed: it must be finite and >= 0")
         if not (math.isfinite(self.pb_rmul) and self.pb_rmul > 0.0):
             raise ValueError(f"pb_rmul = {self.pb_rmul} is not allowed: it must be finite and > 0")
@@ -165,11 +163,7 @@ class SmoothJoint:
     sj_kratio: float | None = None
 
     def __post_init__(self) -> None:
-        for name in ("sj_fric", "sj_da", "sj_ten", "sj_coh", "sj_fa", "sj_rmul"):
-            number(name, getattr(self, name), "a real number")
-        for name in ("sj_kn", "sj_ks", "sj_emod", "sj_kratio"):
-            if getattr(self, name) is not None:
-                number(name, getattr(self, name), "a real number")
+        _check_numbers(self, "sj", ("sj_fric", "sj_da", "sj_ten", "sj_coh", "sj_fa", "sj_rmul"))
         if not isinstance(self.bonded, bool | np.bool_):
             raise ValueError(f"bonded = {self.bonded!r} is not allowed: it must be True or False")
         _check_stiffness(
@@ -236,27 +230,13 @@ class FlatJoint:
     bonded: bool = True
 
     def __post_init__(self) -> None:
-        for name in (
-            "fj_ten",
-            "fj_coh",
-            "fj_fa",
-            "fj_fric",
-            "fj_kn",
-            "fj_ks",
-            "fj_emod",
-            "fj_kratio",
-            "fj_rmul",
-            "fj_gap0",
-        ):
-            value = getattr(self, name)
-            if value is not None:
-                number(name, value, "a real number")
+        _check_numbers(self, "fj", ("fj_ten", "fj_coh", "fj_fa", "fj_fric", "fj_rmul", "fj_gap0"))
         _check_stiffness("fj", "a flat joint", self.fj_kn, self.fj_ks, self.fj_emod, self.fj_kratio)
         if not (math.isfinite(self.fj_rmul) and self.fj_rmul > 0.0):
             raise ValueError(f"fj_rmul = {self.fj_rmul} is not allowed: it must be finite and > 0")
         for name in ("fj_ten", "fj_coh", "fj_fric", "fj_gap0"):
             value = getattr(self, name)
-            if value is not None and not (math.isfinite(value) and value >= 0.0):
+            if not (math.isfinite(value) and value >= 0.0):
                 raise ValueError(f"{name} = {value} is not allowed: it must be finite and >= 0")
         if not 0.0 <= self.fj_fa < 90.0:
             raise ValueError(f"fj_fa = {self.fj_fa} is not allowed: it must lie in [0, 90) deg")

@@ -17,8 +17,15 @@ from gbmpp.analysis.fragments import snapshot_fragments
 from gbmpp.engine import read_h5, write_h5
 from gbmpp.genesis import Specimen
 from gbmpp.io import vtk
-from gbmpp.io.columns import CRACK_INTEGERS, HISTORY_INTEGERS, stored, units
-from gbmpp.io.legacy import upgrade_history, upgrade_summary
+from gbmpp.io.columns import (
+    CRACK_INTEGERS,
+    CRACK_UNITS,
+    HISTORY_INTEGERS,
+    HISTORY_UNITS,
+    stored,
+    units,
+)
+from gbmpp.io.legacy import HISTORY_0_1, upgrade_history, upgrade_summary
 from gbmpp.io.specimen_record import (
     SpecimenRecord,
     outline_attributes,
@@ -27,6 +34,9 @@ from gbmpp.io.specimen_record import (
 )
 from gbmpp.viz.html import write_report_html
 from gbmpp.viz.report import plot_report
+
+# a history.csv's columns: today's, and 0.1.0's names (upgrade_history renames them)
+HISTORY_COLUMNS = frozenset(HISTORY_UNITS) | frozenset(HISTORY_0_1)
 
 
 def _jsonable(value: Any) -> Any:
@@ -107,7 +117,8 @@ class TestResult:
             raise ValueError(f"{path} is an HDF5 file but not gbmpp results")
         history = {k.split("/", 1)[1]: v for k, v in data.items() if k.startswith("history/")}
         cracks = {k.split("/", 1)[1]: v for k, v in data.items() if k.startswith("cracks/")}
-        history = upgrade_history(history)
+        history = _in_order(upgrade_history(history), HISTORY_UNITS)
+        cracks = _in_order(cracks, CRACK_UNITS)
         summary = upgrade_summary(json.loads(attrs["summary"]), history)
         specimen = read_specimen_record(data, attrs, summary)
         return cls(summary, history, cracks, specimen, fragments=data.get("fragments/area"))
@@ -115,17 +126,20 @@ class TestResult:
     @classmethod
     def load(cls, out: str | Path) -> TestResult:
         """Read what `save` wrote: summary.json, and the history, cracks and specimen record of
-        results.h5 (exact, counts as integers); history.csv and cracks.csv (10 digits) when
-        results.h5 is missing or damaged, which the result's warnings then say."""
+        results.h5 (exact, counts as integers; its content digest proves it undamaged);
+        history.csv and cracks.csv (10 digits) when results.h5 is missing or damaged, which the
+        result's warnings then say. Where summary.json is damaged (unreadable, or not the
+        summary results.h5 holds), results.h5's copy is read, and a warning says so."""
         out = Path(out)
         try:
             summary = json.loads((out / "summary.json").read_text())
+            damaged = None
         except FileNotFoundError as err:
             raise ValueError(
                 f"{out} is not a gbmpp test output: {err.filename} is missing"
             ) from None
-        except (json.JSONDecodeError, ValueError) as err:
-            raise ValueError(f"{out} holds a damaged result file: {err}") from None
+        except (json.JSONDecodeError, ValueError) as err:  # UnicodeDecodeError is one
+            summary, damaged = None, err
         h5 = out / "results.h5"
         note = f"{h5.name} is missing: read history.csv and cracks.csv (10 digits)"
         if h5.exists():
@@ -134,12 +148,29 @@ class TestResult:
             except ValueError as err:
                 note = f"{h5.name} is unreadable ({err}): read history.csv and cracks.csv"
             else:
-                summary = upgrade_summary(summary, res.history)
+                notes = []
+                if damaged is None:
+                    summary = upgrade_summary(summary, res.history)
+                if damaged is not None or _json_text(summary) != _json_text(res.summary):
+                    notes.append(
+                        "summary.json is damaged or differs from results.h5's copy: read "
+                        "results.h5's"
+                    )
+                    summary = res.summary
                 _check_summary(summary, out / "summary.json")
-                return cls(summary, res.history, res.cracks, res.specimen, fragments=res.fragments)
+                return cls(
+                    summary,
+                    res.history,
+                    res.cracks,
+                    res.specimen,
+                    warnings=notes,
+                    fragments=res.fragments,
+                )
+        if damaged is not None:
+            raise ValueError(f"{out} holds a damaged result file: {damaged}") from None
         try:
-            history = _read_csv(out / "history.csv")
-            cracks = _read_csv(out / "cracks.csv")
+            history = _read_csv(out / "history.csv", HISTORY_COLUMNS, ("step", "axial_stress"))
+            cracks = _read_csv(out / "cracks.csv", frozenset(CRACK_UNITS), ("step", "family"))
         except FileNotFoundError as err:
             raise ValueError(
                 f"{out} is not a gbmpp test output: {err.filename} is missing"
@@ -172,6 +203,18 @@ def write_vtk(
     vtk.write_collection(folder / "snapshots.pvd", entries)
 
 
+def _in_order(columns: dict[str, np.ndarray], order: dict[str, str]) -> dict[str, np.ndarray]:
+    """The columns in the order `save` writes them (HDF5 lists datasets by name), any others
+    after them by name: a folder reads the same from results.h5 as from its CSVs."""
+    rank = {name: k for k, name in enumerate(order)}
+    return dict(sorted(columns.items(), key=lambda kv: (rank.get(kv[0], len(rank)), kv[0])))
+
+
+def _json_text(summary: Any) -> str:
+    """A summary as canonical JSON text (NaN as null), to compare two copies."""
+    return json.dumps(_jsonable(summary), sort_keys=True)
+
+
 def _check_summary(summary: Any, path: Path) -> None:
     """The fields the report reads: a summary without them is not one of ours (or damaged)."""
     ok = (
@@ -189,9 +232,18 @@ def _check_summary(summary: Any, path: Path) -> None:
         )
 
 
-def _read_csv(path: Path) -> dict[str, np.ndarray]:
+def _read_csv(
+    path: Path, known: frozenset[str], required: tuple[str, ...]
+) -> dict[str, np.ndarray]:
+    """The columns of a CSV that `save` wrote; a header that is not of its table (names it
+    does not know, or without `required`) gives a ValueError naming the file."""
     with path.open() as f:
         names = f.readline().strip().split(",")
+    if not set(required) <= set(names) or not set(names) <= known:
+        raise ValueError(
+            f"{path.name} does not hold the columns of {path.stem} (docs/vocabulary.md): "
+            f"{', '.join(names)[:200]}"
+        )
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # a header-only file: no rows, no warning
         data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)

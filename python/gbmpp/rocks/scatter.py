@@ -8,8 +8,9 @@ file's value stays the mean (Potyondy & Cundall 2004 draw their parallel-bond st
   strength or stiffness below 0; it is drawn again (a normal truncated at 0). ``cv`` is at most
   1/3, so at most Φ(−3) = 0.13 % of the draws are redrawn and the mean moves by less than 0.02 %;
   a larger cv makes negative values more than rare and is refused.
-- ``weibull`` with shape ``modulus`` m > 0 and scale 1/Γ(1 + 1/m), so the mean is 1; its
-  coefficient of variation is √(Γ(1 + 2/m)/Γ(1 + 1/m)² − 1) (0.23 at m = 5).
+- ``weibull`` with shape ``modulus`` m ≥ 0.1 (below, draws underflow to 0) and scale
+  1/Γ(1 + 1/m), so the mean is 1; its coefficient of variation is
+  √(Γ(1 + 2/m)/Γ(1 + 1/m)² − 1) (0.23 at m = 5).
 
 Strength scatter draws the tension and the cohesion of each link independently; stiffness scatter
 draws one factor per link for both its normal and shear stiffness, so the k-ratio is kept. The
@@ -30,6 +31,9 @@ from gbmpp.util.validate import number
 
 DISTRIBUTIONS = ("normal", "weibull")
 MAX_NORMAL_CV = 1.0 / 3.0
+# below it a weibull draw (−ln U)^(1/m) of the smallest U numpy gives (2^-53) underflows to 0,
+# a factor no link can take, and Γ(1 + 1/m) overflows below m = 0.006 (its cv is 430 at 0.1)
+MIN_WEIBULL_MODULUS = 0.1
 # stream ids: family (1 parallel bond, 2 smooth joint), then quantity
 FAMILY_STREAM = {"bond": 1, "joint": 2}
 QUANTITY_STREAM = {"tension": 0, "cohesion": 1, "stiffness": 2}
@@ -63,9 +67,10 @@ class Scatter:
             if self.cv is not None or self.modulus is None:
                 raise ValueError("a weibull scatter takes modulus (its shape m) and no cv")
             m = number("scatter modulus", self.modulus, "a finite number > 0")
-            if not (math.isfinite(m) and m > 0.0):
+            if not (math.isfinite(m) and m >= MIN_WEIBULL_MODULUS):
                 raise ValueError(
-                    f"scatter modulus = {self.modulus!r} is not allowed: it must be > 0"
+                    f"scatter modulus = {self.modulus!r} is not allowed: it must be finite and "
+                    f">= {MIN_WEIBULL_MODULUS} (below, the factors underflow to 0)"
                 )
 
     @property

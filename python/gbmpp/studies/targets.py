@@ -90,7 +90,9 @@ class Target:
             return self.value
         if math.isfinite(lo) and math.isfinite(hi):
             return 0.5 * (lo + hi)
-        return lo * 1.1 if math.isfinite(lo) else hi / 1.1
+        if math.isfinite(lo):  # a tenth of the bound inside it, whatever its sign
+            return lo * 1.1 if lo >= 0 else lo / 1.1
+        return hi / 1.1 if hi >= 0 else hi * 1.1
 
     def met(self, measured: float) -> bool:
         lo, hi = self.bounds
@@ -205,7 +207,7 @@ def spec_from_dict(
         raise ValueError(f"{source}: seed_fraction = {frac} is not allowed: it must lie in [0, 1]")
     spec.seed_fraction = frac
     knobs = data.get("knobs", spec.knobs)
-    if not (isinstance(knobs, list) and all(k in KNOBS for k in knobs)):
+    if not (isinstance(knobs, list) and all(isinstance(k, str) and k in KNOBS for k in knobs)):
         raise ValueError(f"{source}: knobs = {knobs!r} is not allowed: a list from {list(KNOBS)}")
     steered = [KNOBS[k][0] for k in knobs]
     twice = sorted({t for t in steered if steered.count(t) > 1})
