@@ -7,6 +7,7 @@
 #include "bind_util.hpp"
 #include "contents.hpp"
 #include "gbm/core/errors.hpp"
+#include "gbm/core/free_heap.hpp"
 #include "gbm/io/hdf5_file.hpp"
 #include "gbm/simulation.hpp"
 
@@ -99,6 +100,8 @@ void gbm_py::export_io(py::module_& m) {
       py::arg("dataset_attributes") = py::dict(),
       "Write datasets {'group/name': array}, root string attributes and string attributes per "
       "dataset {'group/name': {name: str}} (atomically).");
+  m.def("release_free_heap", &gbm::release_free_heap,
+        "Give the heap's free pages back to the system (glibc malloc_trim; elsewhere nothing).");
   m.def(
       "h5_read",
       [](const std::string& path) {

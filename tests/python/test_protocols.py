@@ -15,6 +15,7 @@ from conftest import SIGMA3, small_rock
 from gbmpp.genesis.specimen import make_specimen
 from gbmpp.protocols import biaxial, ucs
 from gbmpp.protocols.eta import steps_left
+from gbmpp.protocols.history import FIRST_CAPACITY, Column
 
 
 def test_brazilian_strength_is_2p_over_pi_d_t(disc_result):
@@ -172,3 +173,28 @@ def test_steps_left_before_and_after_the_peak():
     assert (
         steps_left([0.0, 10.0], [0.0, 0.0], [0.0, 1.0], stop_fraction=0.8, max_strain=0.02) is None
     )
+    # a history column's values (numpy) give the same answers as the lists
+    columns = [Column(v) for v in (steps, strain, stress)]
+    got = steps_left(*(c.values for c in columns), stop_fraction=0.8, max_strain=0.02)
+    assert got == (1400, False)
+
+
+def test_a_history_column_holds_every_sample_in_8_bytes():
+    """Appends past several doublings keep every value exactly, in order; `values` is a view
+    (no copy), np.asarray a copy that later appends do not change; the buffer holds at most
+    twice the samples (8 bytes each, where a list of floats held about 32)."""
+    rng = np.random.default_rng(5)
+    data = rng.normal(size=1000)
+    col = Column()
+    for k, x in enumerate(data):
+        col.append(float(x))
+        assert len(col) == k + 1
+    assert np.array_equal(col.values, data) and col.values.dtype == np.float64
+    assert col[-1] == data[-1] and np.array_equal(col[10:20], data[10:20])
+    assert col.tolist() == data.tolist() and list(col) == data.tolist()
+    frozen = np.asarray(col)
+    col.append(1.5)
+    assert len(frozen) == 1000 and col.values[-1] == 1.5
+    assert col.values.base is not None  # a view of the buffer
+    assert col.values.base.nbytes <= 2 * 8 * len(col) + 8 * FIRST_CAPACITY
+    assert np.array_equal(Column(data).values, data) and len(Column()) == 0

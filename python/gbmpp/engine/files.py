@@ -39,3 +39,10 @@ def read_h5_annotated(
     """read_h5's datasets and root attributes, and each dataset's string attributes
     ({"group/name": {"units": "Pa"}}; a dataset without any is left out)."""
     return _core.h5_read(str(path))
+
+
+def release_free_heap() -> None:
+    """Give the heap's free pages back to the system (glibc's malloc_trim; elsewhere nothing).
+    A test calls it after each checkpoint: each is larger than the last, so glibc kept the heap
+    their buffers grew, about 0.7 MB per checkpoint (bench/RESULTS.md, "Long runs")."""
+    _core.release_free_heap()

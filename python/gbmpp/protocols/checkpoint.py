@@ -14,6 +14,7 @@ from gbmpp.genesis import Specimen
 from gbmpp.io.legacy import CRACK_COUNTS_0_1, HISTORY_0_1, SNAPSHOT_0_1, renamed
 from gbmpp.io.specimen_file import read_test_file, write_test_file
 from gbmpp.io.vtk import upgrade_snapshot
+from gbmpp.protocols.history import Column
 from gbmpp.protocols.platens import HISTORY_KEYS, Loading
 from gbmpp.protocols.state import TestState
 
@@ -94,7 +95,7 @@ def _state(
     # a file written before flat joints existed has no flat-joint crack columns: it had none
     n_rows = len(stored["axial_strain"])
     load.history = {
-        k: stored[k].tolist() if k in stored or not k.startswith(FLAT_COUNTS) else [0] * n_rows
+        k: Column(stored[k] if k in stored or not k.startswith(FLAT_COUNTS) else np.zeros(n_rows))
         for k in HISTORY_KEYS
     }
     for k, strain in enumerate(lm["snapshot_strains"]):

@@ -7,6 +7,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from gbmpp.engine.files import release_free_heap
 from gbmpp.protocols.checkpoint import write_checkpoint
 from gbmpp.protocols.state import TestState
 
@@ -51,6 +52,7 @@ class Control:
         )
         if self.checkpoint is not None and (due or self.stop_signal):
             write_checkpoint(self.checkpoint, state)
+            release_free_heap()  # its buffers, freed now, would stay in the heap
             self.written += 1
             self._last = time.monotonic()
         if self.stop_signal:

@@ -7,13 +7,16 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import numpy as np
+
 FALL_WINDOW = 5  # samples the post-peak fall is measured over
+Samples = Sequence[float] | np.ndarray  # one value per sample (a history column's values)
 
 
 def steps_left(
-    steps: Sequence[float],
-    strain: Sequence[float],
-    stress: Sequence[float],
+    steps: Samples,
+    strain: Samples,
+    stress: Samples,
     *,
     stop_fraction: float,
     max_strain: float,
@@ -29,11 +32,11 @@ def steps_left(
     if len(steps) < 2 or not strain[-1] > strain[0]:
         return None
     done = steps[-1] - steps[0]
-    peak = max(stress)
+    peak = float(np.max(stress))  # numpy: the history is a numpy column
     k = len(stress) - 1 - FALL_WINDOW
     recent = stress[k:]
     # the whole window past the peak, and lower at its end than at its start
-    falling = k > 0 and max(recent) < peak and recent[-1] < recent[0]
+    falling = k > 0 and float(np.max(recent)) < peak and recent[-1] < recent[0]
     if falling:
         per_step = (recent[0] - recent[-1]) / (steps[-1] - steps[k])
         return max(0, round((recent[-1] - stop_fraction * peak) / per_step)), False

@@ -11,6 +11,7 @@ from gbmpp.engine import SimulationError
 from gbmpp.io.vtk import snapshot
 from gbmpp.protocols.control import Control
 from gbmpp.protocols.eta import steps_left
+from gbmpp.protocols.history import Column
 from gbmpp.protocols.platens import Loading
 from gbmpp.protocols.state import TestState
 
@@ -44,7 +45,8 @@ def drive(
     pending = sorted(float(e) for e in p["snapshots"])[taken:]
     speed = 0.5 * float(p["strain_rate"]) * load.height0  # each platen
     # the first sample is the state before loading: not a peak
-    peak = max(load.history["axial_stress"][1:], default=0.0)
+    stresses = load.history["axial_stress"].values
+    peak = float(stresses[1:].max()) if len(stresses) > 1 else 0.0
     bar = tqdm(desc=label, unit="step", disable=not progress, leave=False, mininterval=1.0)
     reason = "max_strain"
     try:
@@ -84,15 +86,15 @@ def drive(
 
 
 def _estimate(
-    bar: tqdm, history: dict[str, list[float]], label: str, stop_fraction: float, max_strain: float
+    bar: tqdm, history: dict[str, Column], label: str, stop_fraction: float, max_strain: float
 ) -> None:
     """The bar's total (so its ETA) from steps_left: "≤" in its label while it is a bound."""
     if bar.disable:
         return
     left = steps_left(
-        history["step"],
-        history["axial_strain"],
-        history["axial_stress"],
+        history["step"].values,
+        history["axial_strain"].values,
+        history["axial_stress"].values,
         stop_fraction=stop_fraction,
         max_strain=max_strain,
     )

@@ -19,6 +19,7 @@ import numpy as np
 
 from gbmpp.engine import Simulation
 from gbmpp.engine.vocabulary import BY_FAMILY_AND_MODE
+from gbmpp.protocols.history import Column, empty_history
 
 # the history's columns (docs/vocabulary.md gives their units); crack counts by family and mode
 HISTORY_KEYS = (
@@ -53,7 +54,7 @@ class Loading:
     snapshots: list[tuple[float, dict[str, np.ndarray]]] = field(default_factory=list)
     initial_snapshot: bool = False  # snapshots[0] is the state when loading began (strain 0)
     crack_base: dict[str, int] = field(default_factory=dict)  # counts when loading began
-    history: dict[str, list[float]] = field(default_factory=lambda: {k: [] for k in HISTORY_KEYS})
+    history: dict[str, Column] = field(default_factory=lambda: empty_history(HISTORY_KEYS))
 
     def sides(self) -> tuple[int, int]:
         """The (left, right) side walls of a biaxial test (ValueError for a test without)."""
@@ -97,7 +98,7 @@ class Loading:
         return row
 
     def arrays(self) -> dict[str, np.ndarray]:
-        return {k: np.array(v) for k, v in self.history.items()}
+        return {k: v.values.copy() for k, v in self.history.items()}
 
     @classmethod
     def start(cls, sim: Simulation, side_walls: tuple[int, int] | None = None) -> Loading:
@@ -119,7 +120,7 @@ class Loading:
             self.gauge0 = self.sim.wall(right)["point"][0] - self.sim.wall(left)["point"][0]
         self.start_step = self.sim.step
         self.crack_base = self.sim.crack_counts()  # cracks of the consolidation are not counted
-        self.history = {k: [] for k in HISTORY_KEYS}
+        self.history = empty_history(HISTORY_KEYS)
 
 
 def add_platens(sim: Simulation) -> tuple[int, int, float, float, float]:
