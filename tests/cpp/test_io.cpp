@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
 
 #include "gbm/core/errors.hpp"
 #include "gbm/io/content_digest.hpp"
@@ -53,16 +54,17 @@ TEST(Hdf5File, MissingOrForeignFilesGiveInputErrors) {
   std::remove(text.c_str());
 }
 
-// One changed bit anywhere in a value, a unit or the root attributes is found on reading: the
-// file's content digest no longer matches (HDF5's default format checksums no data).
-TEST(Hdf5File, ADamagedValueOrAttributeIsFoundByTheDigest) {
+// One changed bit in a value, a dataset's attribute or a root attribute is found on reading by
+// the content digest (HDF5's default format checksums no data). Damage to the digest's own
+// name is not covered (content_digest.hpp).
+TEST(Hdf5File, AChangedBitIsFoundOnReading) {
   io::FileContents c;
   io::Dataset a;
   a.shape = {4};
   a.f64 = {1.0, 2.0, 3.0, 0.123456789012345};
-  a.attributes["units"] = "Pa";
+  a.attributes["units"] = "unit-probe-Pa";
   c.datasets["history/a"] = a;
-  c.attributes["summary"] = "{\"peak\": 1.5}";
+  c.attributes["summary"] = "{\"peak-probe\": 1.5}";
   const std::string path = testing::TempDir() + "gbm_io_digest.h5";
   io::write_file(path, c);
   EXPECT_EQ(io::read_file(path).attributes.count(io::kDigestAttribute), 0u);  // not shown
@@ -72,24 +74,30 @@ TEST(Hdf5File, ADamagedValueOrAttributeIsFoundByTheDigest) {
     bytes.assign(std::istreambuf_iterator<char>(in), {});
   }
   const double probe = 0.123456789012345;
-  const std::string needles[] = {std::string(reinterpret_cast<const char*>(&probe), 8), "Pa",
-                                 "peak"};
-  for (const std::string& needle : needles) {
+  const std::string value(reinterpret_cast<const char*>(&probe), 8);
+  const std::pair<std::string, std::string> cases[] = {
+      {value, "do not match the content_digest"},
+      {"unit-probe-Pa", "do not match the content_digest"},
+      {"peak-probe", "do not match the content_digest"}};
+  for (const auto& [needle, expected] : cases) {
     const std::size_t at = bytes.find(needle);
     ASSERT_NE(at, std::string::npos) << needle;
     std::string damaged = bytes;
-    damaged[at] = static_cast<char>(damaged[at] ^ 0x01);  // one bit
+    damaged[at + 1] = static_cast<char>(damaged[at + 1] ^ 0x01);  // one bit
     const std::string copy = testing::TempDir() + "gbm_io_digest_damaged.h5";
     std::ofstream(copy, std::ios::binary) << damaged;
     try {
       io::read_file(copy);
-      ADD_FAILURE() << "a damaged " << needle.size() << "-byte field was read";
+      ADD_FAILURE() << "read with a changed bit in " << needle;
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("damaged"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
     }
     std::remove(copy.c_str());
   }
   c.attributes[io::kDigestAttribute] = "mine";  // the writer's own attribute is refused
+  EXPECT_THROW(io::write_file(path, c), InputError);
+  c.attributes.erase(io::kDigestAttribute);
+  c.attributes["note"] = std::string("a\0b", 3);  // the reader would end it at the NUL
   EXPECT_THROW(io::write_file(path, c), InputError);
   std::remove(path.c_str());
 }

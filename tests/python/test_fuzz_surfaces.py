@@ -208,7 +208,7 @@ SCATTER_SPEC = {
         st.one_of(st.sampled_from(["Normal", "lognormal", ""]), junk),
     ),
     "cv": (st.one_of(st.none(), st.floats(0.0, 1 / 3)), wild_number(0.01, 1 / 3)),
-    "modulus": (st.one_of(st.none(), st.floats(0.1, 50.0)), wild_number(0.01, 50.0)),
+    "modulus": (st.one_of(st.none(), st.floats(1.0, 50.0)), wild_number(0.01, 50.0)),
 }
 
 
@@ -251,7 +251,7 @@ def test_scatter_fields(f: dict[str, Any], where: str) -> None:
 @given(
     st.one_of(
         st.builds(lambda cv: Scatter("normal", cv=cv), st.floats(0.0, 1 / 3)),
-        st.builds(lambda m: Scatter("weibull", modulus=m), st.floats(0.1, 50.0)),
+        st.builds(lambda m: Scatter("weibull", modulus=m), st.floats(1.0, 50.0)),
     ),
     st.integers(0, 3000),
     st.integers(0, 2**63 - 1),
@@ -448,8 +448,9 @@ def test_sweep_files_randomly_edited(name: str, data: st.DataObject) -> None:
     tasks = study.tasks()
     assert len(tasks) == len(study.cases) * len(study.seeds) * len(study.tests) > 0
     assert len({t.name for t in tasks}) == len(tasks)  # a task key names one task
-    for task in tasks:
-        assert rocks.Rock.from_dict(task.rock) == rocks.Rock.from_dict(task.rock)
+    for task in tasks:  # each task's rock is a valid rock that survives its round trip
+        assert rocks.Rock.from_dict(task.rock).to_dict() == task.rock
+        assert all(math.isfinite(v) for v in numbers_in(task.rock))
 
 
 TARGETS = _read(EXAMPLE_FILES / "ldb-targets.toml")

@@ -6,6 +6,8 @@
 // calls this after each checkpoint, once the writer's and the caller's buffers are freed.
 #pragma once
 
+#include <cstdlib>  // first: on glibc it defines __GLIBC__, which the test below reads
+
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif

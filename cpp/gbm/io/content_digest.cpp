@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <vector>
 
 namespace gbm::io {
 
@@ -16,20 +17,31 @@ struct Fnv {
     h ^= w;
     h *= kPrime;
   }
-  void bytes(const void* data, std::size_t n) {  // whole words, then the tail, then the length
-    const auto* p = static_cast<const unsigned char*>(data);
-    std::size_t k = 0;
-    for (; k + 8 <= n; k += 8) {
+  // Values: each 8-byte double or int64 as one word, its bit pattern (the same on any byte
+  // order), then the count.
+  template <class T>
+  void values(const std::vector<T>& v) {
+    static_assert(sizeof(T) == 8);
+    for (const T& x : v) {
       std::uint64_t w;
-      std::memcpy(&w, p + k, 8);
+      std::memcpy(&w, &x, 8);
       word(w);
     }
-    std::uint64_t tail = 0;
-    std::memcpy(&tail, p + k, n - k);
-    word(tail);
-    word(n);
+    word(v.size());
   }
-  void text(const std::string& s) { bytes(s.data(), s.size()); }
+  // Text: 8 characters to a word, packed little-endian whatever the machine, then the length.
+  void text(const std::string& s) {
+    std::uint64_t w = 0;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      w |= std::uint64_t{static_cast<unsigned char>(s[k])} << (8 * (k % 8));
+      if (k % 8 == 7) {
+        word(w);
+        w = 0;
+      }
+    }
+    word(w);
+    word(s.size());
+  }
 };
 }  // namespace
 
@@ -41,9 +53,9 @@ std::string content_digest(const FileContents& contents) {
     f.word(d.shape.size());
     for (std::size_t s : d.shape) f.word(s);
     if (d.is_int)
-      f.bytes(d.i64.data(), d.i64.size() * sizeof(std::int64_t));
+      f.values(d.i64);
     else
-      f.bytes(d.f64.data(), d.f64.size() * sizeof(double));
+      f.values(d.f64);
     f.word(d.attributes.size());
     for (const auto& [key, value] : d.attributes) {
       f.text(key);

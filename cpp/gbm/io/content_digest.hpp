@@ -3,8 +3,10 @@
 // when it is read: a bit that changed anywhere in the data (a damaged disk, a partial copy, an
 // edit) is found instead of being read as numbers. HDF5's default file format checksums none of
 // its data. FNV-1a over 64-bit words: not cryptographic (it detects damage, not tampering); two
-// different contents share a digest with probability about 2^-64. Values are hashed as they lie in
-// memory, which is the file's little-endian order on the x86-64 and ARM machines gbmpp runs on.
+// different contents share a digest with probability about 2^-64. A value is hashed as its 64-bit
+// pattern and text as little-endian words, so the digest is the same on any byte order. Not
+// covered: damage to the digest attribute's own name, which makes the file read as one written
+// before the digest (unchecked).
 #pragma once
 
 #include <string>

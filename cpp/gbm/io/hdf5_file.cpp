@@ -133,6 +133,8 @@ herr_t visit_attribute(hid_t loc, const char* name, const H5A_info_t*, void* dat
 void write_attributes(hid_t loc, const std::map<std::string, std::string>& attributes,
                       const std::string& path) {
   for (const auto& [name, value] : attributes) {
+    if (value.find('\0') != std::string::npos)  // the reader ends a string at its NULs
+      fail_input("HDF5 file ", path, ": attribute ", name, " holds a NUL character");
     Handle type{H5Tcopy(H5T_C_S1), H5Tclose};
     H5Tset_size(type.id, value.size() + 1);
     Handle space{H5Screate(H5S_SCALAR), H5Sclose};
@@ -246,7 +248,10 @@ FileContents read_file(const std::string& path) {
     fail_input("HDF5 file ", path, ": ",
                av.error.empty() ? "cannot read its attributes" : av.error);
   const auto stored = out.attributes.find(kDigestAttribute);
-  if (stored != out.attributes.end()) {  // files written before the digest have none
+  // Files written before the digest have none. So has a file whose digest attribute itself was
+  // damaged beyond reading (HDF5's default format checksums no metadata either): it reads as an
+  // older file, unchecked. A changed bit elsewhere is found.
+  if (stored != out.attributes.end()) {
     if (stored->second != content_digest(out))
       fail_input("HDF5 file ", path, " is damaged: its contents do not match the ",
                  kDigestAttribute, " written with them");

@@ -13,12 +13,10 @@ import numpy as np
 from gbmpp.util.validate import number
 
 
-# Every link's stiffness per unit area is given directly (kn, ks in Pa/m) or by the deformability
-# method (emod E* in Pa and kratio κ*: k_n = E*/(R1 + R2), k_s = k_n/κ*, so that the stiffness
-# per contact, k_n·2R̄t, does not change with the disc size). `p` is the PFC prefix (pb, sj, fj).
 def _check_numbers(link: Any, p: str, names: tuple[str, ...]) -> None:
     """Each of `names` a real number (not None, a bool or a string), and each stiffness a number
-    or None (one of the two pairs is not given), else a ValueError naming the field."""
+    or None (one of the two pairs is not given), else a ValueError naming the field. `p` is the
+    PFC prefix (pb, sj, fj)."""
     for name in names:
         number(name, getattr(link, name), "a real number")
     for name in (f"{p}_kn", f"{p}_ks", f"{p}_emod", f"{p}_kratio"):
@@ -27,6 +25,9 @@ def _check_numbers(link: Any, p: str, names: tuple[str, ...]) -> None:
             number(name, value, "a real number")
 
 
+# Every link's stiffness per unit area is given directly (kn, ks in Pa/m) or by the deformability
+# method (emod E* in Pa and kratio κ*: k_n = E*/(R1 + R2), k_s = k_n/κ*, so that the stiffness
+# per contact, k_n·2R̄t, does not change with the disc size). `p` is the PFC prefix (pb, sj, fj).
 def _check_stiffness(p: str, what: str, kn: Any, ks: Any, emod: Any, kratio: Any) -> None:
     direct = kn is not None or ks is not None
     deform = emod is not None or kratio is not None

@@ -32,7 +32,7 @@ def steps_left(
     if len(steps) < 2 or not strain[-1] > strain[0]:
         return None
     done = steps[-1] - steps[0]
-    peak = float(np.max(stress))  # numpy: the history is a numpy column
+    peak = float(np.max(stress))  # in C: Python's max would step through a numpy column
     k = len(stress) - 1 - FALL_WINDOW
     recent = stress[k:]
     # the whole window past the peak, and lower at its end than at its start

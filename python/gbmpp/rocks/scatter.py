@@ -8,7 +8,7 @@ file's value stays the mean (Potyondy & Cundall 2004 draw their parallel-bond st
   strength or stiffness below 0; it is drawn again (a normal truncated at 0). ``cv`` is at most
   1/3, so at most Φ(−3) = 0.13 % of the draws are redrawn and the mean moves by less than 0.02 %;
   a larger cv makes negative values more than rare and is refused.
-- ``weibull`` with shape ``modulus`` m ≥ 0.1 (below, draws underflow to 0) and scale
+- ``weibull`` with shape ``modulus`` m ≥ 1 (below, the factors spread over decades) and scale
   1/Γ(1 + 1/m), so the mean is 1; its coefficient of variation is
   √(Γ(1 + 2/m)/Γ(1 + 1/m)² − 1) (0.23 at m = 5).
 
@@ -31,9 +31,12 @@ from gbmpp.util.validate import number
 
 DISTRIBUTIONS = ("normal", "weibull")
 MAX_NORMAL_CV = 1.0 / 3.0
-# below it a weibull draw (−ln U)^(1/m) of the smallest U numpy gives (2^-53) underflows to 0,
-# a factor no link can take, and Γ(1 + 1/m) overflows below m = 0.006 (its cv is 430 at 0.1)
-MIN_WEIBULL_MODULUS = 0.1
+# A weibull draw is E^(1/m) of a standard exponential E. Below m = 1 its coefficient of variation
+# exceeds 1 (that of E itself) and the factors spread over decades: the largest of 10^6 is 95
+# times the mean at m = 0.5, a stiffness that divides the timestep by 10, and below m ≈ 0.05 the
+# smallest underflow to 0, a factor no link can take (Γ(1 + 1/m) overflows below 0.006).
+# Measured Weibull moduli of rock strength lie well above 1.
+MIN_WEIBULL_MODULUS = 1.0
 # stream ids: family (1 parallel bond, 2 smooth joint), then quantity
 FAMILY_STREAM = {"bond": 1, "joint": 2}
 QUANTITY_STREAM = {"tension": 0, "cohesion": 1, "stiffness": 2}
@@ -45,7 +48,7 @@ class Scatter:
 
     distribution: str
     cv: float | None = None  # normal: sd/mean, in [0, 1/3]
-    modulus: float | None = None  # weibull: shape m > 0
+    modulus: float | None = None  # weibull: shape m >= MIN_WEIBULL_MODULUS
 
     def __post_init__(self) -> None:
         if self.distribution not in DISTRIBUTIONS:
@@ -66,11 +69,12 @@ class Scatter:
         else:
             if self.cv is not None or self.modulus is None:
                 raise ValueError("a weibull scatter takes modulus (its shape m) and no cv")
-            m = number("scatter modulus", self.modulus, "a finite number > 0")
+            m = number("scatter modulus", self.modulus, f"a finite number >= {MIN_WEIBULL_MODULUS}")
             if not (math.isfinite(m) and m >= MIN_WEIBULL_MODULUS):
                 raise ValueError(
                     f"scatter modulus = {self.modulus!r} is not allowed: it must be finite and "
-                    f">= {MIN_WEIBULL_MODULUS} (below, the factors underflow to 0)"
+                    f">= {MIN_WEIBULL_MODULUS} (below, the factors spread over decades, and "
+                    "they underflow to 0 below about 0.05)"
                 )
 
     @property

@@ -201,8 +201,8 @@ def _level(source: str, k: int, entry: Any, base: Rock) -> Case:
             raise ValueError(f"{where}: {err}") from None
         labels["radius_min_m"] = r
     if "set" in entry:  # a parameter study's level: the values given, everything else held
-        given_twice = isinstance(entry["set"], Mapping) and "radius_min" in entry["set"]
-        if "radius_min" in entry and given_twice:  # (set_values refuses a set not a table)
+        in_set = isinstance(entry["set"], Mapping) and "radius_min" in entry["set"]
+        if "radius_min" in entry and in_set:  # (set_values refuses a set that is not a table)
             raise ValueError(f"{where}: radius_min is given twice (radius_min and set.radius_min)")
         rock, values = set_values(rock, entry["set"], f"{where}.set")
         labels |= values
