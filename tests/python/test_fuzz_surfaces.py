@@ -367,10 +367,10 @@ SURFACE_RELATED = {
 
 
 def key_words(path: tuple, related: dict[str, tuple[str, ...]]) -> list[str]:
-    """The words an error about `path` may use: its last key, and the tables above it (a table
-    may be refused whole, e.g. a scatter that is not a table)."""
+    """The words an error about `path` may use: its last key and the words related to it (a
+    table's name where the table is refused whole)."""
     keys = [p for p in path if isinstance(p, str)]
-    return [w for k in keys for w in (k, *related.get(k, ()))]
+    return [w for k in keys[-1:] for w in (k, *related.get(k, ()))]
 
 
 @fuzz("rock_toml")
@@ -432,7 +432,7 @@ SWEEP_VALUES = st.one_of(
 @given(st.sampled_from(sorted(SWEEPS)), st.data())
 def test_sweep_files_randomly_edited(name: str, data: st.DataObject) -> None:
     tree = copy.deepcopy(SWEEPS[name])
-    words = ["fuzz-sweep.toml"]  # an error may name only the file and its table
+    words: list[str] = []
     for _what, path, added in mutate(tree, data, SWEEP_VALUES, ["zz", "strain_rate", "set"]):
         words += key_words(path, SWEEP_RELATED)
         if added is not None:
@@ -460,7 +460,7 @@ TARGETS = _read(EXAMPLE_FILES / "ldb-targets.toml")
 @given(st.data())
 def test_targets_file_randomly_edited(data: st.DataObject) -> None:
     tree = copy.deepcopy(TARGETS)
-    words = ["fuzz-targets.toml"]
+    words: list[str] = []
     related = {"value": ("tolerance", "min", "max"), "tolerance": ("value",), **SWEEP_RELATED}
     related |= {"min": ("max", "value"), "max": ("min", "value")}
     for _what, path, added in mutate(tree, data, SWEEP_VALUES, ["zz", "ucs", "max"]):
