@@ -16,6 +16,7 @@ import json
 import math
 import tomllib
 import warnings
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -373,25 +374,51 @@ def key_words(path: tuple, related: dict[str, tuple[str, ...]]) -> list[str]:
     return [w for k in keys[-1:] for w in (k, *related.get(k, ()))]
 
 
+def read_edited(
+    tree: dict[str, Any],
+    data: st.DataObject,
+    values: st.SearchStrategy,
+    new_keys: list[str],
+    related: dict[str, tuple[str, ...]],
+    read: Callable[[dict[str, Any]], Any],
+    added_related: dict[str, tuple[str, ...]] | None = None,
+    source: str = "",
+) -> Any:
+    """Edit `tree` at random (fuzzing.mutate), then `read` it: a refusal must be a ValueError
+    naming `source` and an edited key (or a word related to it; an added key with its words in
+    `added_related`), and gives None; else what `read` returned."""
+    words: list[str] = []
+    for _what, path, added in mutate(tree, data, values, new_keys):
+        words += key_words(path, related)
+        if added is not None:
+            words += [added, *(added_related or {}).get(added, ())]
+    try:
+        out = read(tree)
+    except ValueError as err:
+        msg = str(err)
+        assert source in msg, msg
+        assert any(w in msg for w in words), f"{msg!r} names none of {sorted(set(words))}"
+        event("refused")
+        return None
+    event("accepted")
+    return out
+
+
 @fuzz("rock_toml")
 @given(st.sampled_from(range(len(SURFACE_ROCKS))), st.data())
 def test_rock_files_with_flat_joints_and_scatter(k: int, data: st.DataObject) -> None:
-    tree = copy.deepcopy(SURFACE_ROCKS[k])
-    words: list[str] = []
-    new_keys = ["zz", "fj_x", "scatter", "flat_joint", "joint_scatter", "bond"]
-    for _what, path, added in mutate(tree, data, toml_values, new_keys):
-        words += key_words(path, SURFACE_RELATED)
-        if added is not None:
-            words += [added, *SURFACE_RELATED.get(added, ())]
-    try:
-        rock = rocks.loads_rock(tomli_w.dumps(tree), source="fuzz.toml")
-    except ValueError as err:
-        msg = str(err)
-        assert "fuzz.toml" in msg, msg
-        assert any(w in msg for w in words), f"{msg!r} names none of {sorted(set(words))}"
-        event("refused")
+    rock = read_edited(
+        copy.deepcopy(SURFACE_ROCKS[k]),
+        data,
+        toml_values,
+        ["zz", "fj_x", "scatter", "flat_joint", "joint_scatter", "bond"],
+        SURFACE_RELATED,
+        lambda tree: rocks.loads_rock(tomli_w.dumps(tree), source="fuzz.toml"),
+        added_related=SURFACE_RELATED,
+        source="fuzz.toml",
+    )
+    if rock is None:
         return
-    event("accepted")
     assert rocks.loads_rock(tomli_w.dumps(rock.to_dict())) == rock  # a round trip
     assert all(math.isfinite(v) for v in numbers_in(rock.to_dict()))
 
@@ -431,20 +458,16 @@ SWEEP_VALUES = st.one_of(
 @fuzz("sweep_file")
 @given(st.sampled_from(sorted(SWEEPS)), st.data())
 def test_sweep_files_randomly_edited(name: str, data: st.DataObject) -> None:
-    tree = copy.deepcopy(SWEEPS[name])
-    words: list[str] = []
-    for _what, path, added in mutate(tree, data, SWEEP_VALUES, ["zz", "strain_rate", "set"]):
-        words += key_words(path, SWEEP_RELATED)
-        if added is not None:
-            words.append(added)
-    try:
-        study = sweep_from_dict(tree, "fuzz-sweep.toml", EXAMPLE_FILES)
-    except ValueError as err:
-        msg = str(err)
-        assert any(w in msg for w in words), f"{msg!r} names none of {sorted(set(words))}"
-        event("refused")
+    study = read_edited(
+        copy.deepcopy(SWEEPS[name]),
+        data,
+        SWEEP_VALUES,
+        ["zz", "strain_rate", "set"],
+        SWEEP_RELATED,
+        lambda tree: sweep_from_dict(tree, "fuzz-sweep.toml", EXAMPLE_FILES),
+    )
+    if study is None:
         return
-    event("accepted")
     tasks = study.tasks()
     assert len(tasks) == len(study.cases) * len(study.seeds) * len(study.tests) > 0
     assert len({t.name for t in tasks}) == len(tasks)  # a task key names one task
@@ -459,22 +482,18 @@ TARGETS = _read(EXAMPLE_FILES / "ldb-targets.toml")
 @fuzz("targets_file")
 @given(st.data())
 def test_targets_file_randomly_edited(data: st.DataObject) -> None:
-    tree = copy.deepcopy(TARGETS)
-    words: list[str] = []
     related = {"value": ("tolerance", "min", "max"), "tolerance": ("value",), **SWEEP_RELATED}
     related |= {"min": ("max", "value"), "max": ("min", "value")}
-    for _what, path, added in mutate(tree, data, SWEEP_VALUES, ["zz", "ucs", "max"]):
-        words += key_words(path, related)
-        if added is not None:
-            words.append(added)
-    try:
-        spec = spec_from_dict(tree, "fuzz-targets.toml", EXAMPLE_FILES)
-    except ValueError as err:
-        msg = str(err)
-        assert any(w in msg for w in words), f"{msg!r} names none of {sorted(set(words))}"
-        event("refused")
+    spec = read_edited(
+        copy.deepcopy(TARGETS),
+        data,
+        SWEEP_VALUES,
+        ["zz", "ucs", "max"],
+        related,
+        lambda tree: spec_from_dict(tree, "fuzz-targets.toml", EXAMPLE_FILES),
+    )
+    if spec is None:
         return
-    event("accepted")
     assert spec.targets or spec.report
     for band in [*spec.targets.values(), *spec.report.values()]:
         lo, hi = band.bounds
