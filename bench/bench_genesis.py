@@ -5,6 +5,7 @@ floaters, fractions)."""
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 import time
@@ -25,12 +26,21 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--shape", choices=["rectangle", "disc"], default="rectangle")
     ap.add_argument("--diameter", type=float, default=0.05, help="of a disc (m)")
+    ap.add_argument(
+        "--packing-stiffness",
+        type=float,
+        default=None,
+        help="the rock's packing_stiffness (default: the preset's own)",
+    )
     args = ap.parse_args()
     print(header())
+    rock = rocks.ldb_granite()
+    if args.packing_stiffness is not None:
+        rock = dataclasses.replace(rock, packing_stiffness=args.packing_stiffness)
     for seed in args.seeds:
         t0 = time.perf_counter()
         spec = make_specimen(
-            rocks.ldb_granite(),
+            rock,
             shape=args.shape,
             width=args.width,
             height=args.height,
@@ -48,11 +58,14 @@ def main() -> None:
                     "wall_s": round(wall, 1),
                     "n_particles": s["n_particles"],
                     "n_grains": s["n_grains"],
+                    "packing_stiffness": rock.packing_stiffness,
                     "steps": spec.packing.steps,
                     "porosity": round(s["porosity"], 4),
                     "stress_mpa": [round(x / 1e6, 4) for x in s["genesis_stress_pa"]],
                     "floaters": s["floaters"],
                     "contacts_per_particle": round(s["contacts_per_particle"], 3),
+                    "bonds": spec.n_bonds,
+                    "joints": spec.n_joints,
                     "worst_fraction_error": round(worst, 4),
                     "H_design": round(s["heterogeneity"]["design"]["H"], 4),
                     "H_realised": round(s["heterogeneity"]["realised"]["H"], 4),

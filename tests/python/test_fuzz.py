@@ -227,6 +227,8 @@ ROCK_SPEC = {
     "radius_ratio": (st.floats(1.0, 2.0), wild_number(1.0, 2.0)),
     "porosity": (st.floats(*rocks.model.POROSITY_RANGE), wild_number(*rocks.model.POROSITY_RANGE)),
     "isotropic_stress": (st.floats(1e3, 1e8), wild_number(1e3, 1e8)),
+    # 1, or above 1000 σ0/E* (0.1 at the largest σ0 here, 1e8 Pa on E* = 1e9 Pa)
+    "packing_stiffness": (st.one_of(st.just(1.0), st.floats(0.1, 1.0)), wild_number(0.001, 1.0)),
     "notes": (
         st.dictionaries(st.text(max_size=3), st.text(max_size=3), max_size=2),
         st.one_of(
@@ -266,6 +268,12 @@ def test_rock_fields(f: dict[str, Any]) -> None:
         bad["porosity"] = ("porosity",)
     if not positive(f["isotropic_stress"]):
         bad["isotropic_stress"] = ("isotropic_stress",)
+    q = f["packing_stiffness"]
+    if not (finite(q) and 0 < float(q) <= 1):
+        bad["packing_stiffness"] = ("packing_stiffness",)
+    elif float(q) < 1 and "isotropic_stress" not in bad and "contact" not in bad:
+        if float(q) < 1000 * float(f["isotropic_stress"]) / f["contact"].emod:
+            bad["packing_stiffness"] = ("packing_stiffness",)
     # the cross-field rules, where their fields are good
     if "minerals" not in bad:
         names = [m.name for m in minerals_]

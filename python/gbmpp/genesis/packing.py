@@ -19,6 +19,8 @@ from scipy.spatial import cKDTree
 from tqdm import tqdm
 
 from gbmpp.engine import MAX_THREADS, Simulation
+from gbmpp.genesis.overlaps import stiffen
+from gbmpp.rocks.model import check_packing_stiffness
 from gbmpp.util.validate import integer
 
 CHUNK = 250  # steps between equilibrium checks
@@ -26,6 +28,7 @@ CHUNK = 250  # steps between equilibrium checks
 # force ratio 1e-3 in 10,000 steps above a few MPa, and the next radius reduction disturbs them
 # again; the bonded specimen is relaxed to 1e-4 afterwards (docs/theory.md, "Fine packing")
 STRESS_RELAX_STEPS = 16 * CHUNK
+EXPANSION_STAGE_STEPS = 4 * CHUNK  # steps per radius-expansion stage (six stages)
 MIN_CONTACTS = 3  # a disc with fewer is a floater (PFC convention)
 STRESS_REDUCTIONS = 60  # radius reductions at most to bring the stress into its band
 
@@ -274,6 +277,7 @@ def pack_box(
     isotropic_stress: float,
     thickness: float = 1.0,
     stress_tolerance: float = 0.03,
+    packing_stiffness: float = 1.0,
     threads: int | None = None,
     progress: bool = False,
     label: str = "packing",
@@ -282,10 +286,14 @@ def pack_box(
 
     emod, kratio: linear contact stiffness (deformability method) used while packing, friction 0.
     stress_tolerance: relative band on the mean wall stress (the spec is 5 %).
+    packing_stiffness: the contacts' stiffness while packing, as a fraction of emod's; below 1
+    the packing's overlaps are then scaled to emod's contacts at the same forces (the stress
+    stays; docs/theory.md, "Fine packing").
     The vessel keeps its size; the stress is set by the radii. Deterministic for a seed,
     whatever the thread count (default: all cores).
     """
     check_threads(threads)
+    check_packing_stiffness(packing_stiffness, emod, isotropic_stress)
     rng = np.random.default_rng(seed)
     r = np.asarray(radii, dtype=float).copy()
     n = len(r)
@@ -299,6 +307,7 @@ def pack_box(
     # packing is returned in the input order all the same)
     sim.sort_spatially()
     r = np.array(sim.radii) / start  # in the new row order (exact: start is a power of 2)
+    contact_emod, emod = emod, emod * packing_stiffness
     sim.set_linear(emod=emod, kratio=kratio, fric=0.0)
     sim.track_energy = False  # not needed here, and it costs time every step
     sim.add_wall((0.0, 0.0), (1.0, 0.0))
@@ -313,7 +322,7 @@ def pack_box(
     sim.skin = 1.0 * float(r.min())  # the discs move far while expanding: fewer list rebuilds
     for scale in (0.6, 0.7, 0.8, 0.9, 0.95, 1.0):
         sim.set_radii(scale * r)
-        relax(0.0, 4 * CHUNK)
+        relax(0.0, EXPANSION_STAGE_STEPS)
     sim.skin = 0.0  # back to the default, 0.2 R_min
     stages["expansion"] = relax.steps
     # 2. relaxed while jammed at a high stress (stiff: it relaxes fast), then brought down to
@@ -321,7 +330,8 @@ def pack_box(
     #    (σ ≈ 2E*·Δk in 2D at coordination ≈ 4). Near jamming the packing is soft and creeps,
     #    so σ0 is approached from above through relaxed states; a wall servo from the start
     #    took 100,000 steps without settling on 10,000 discs.
-    relax(1e-4, 40 * CHUNK)
+    if packing_stiffness == 1.0:  # soft contacts end the expansion near σ0: no need
+        relax(1e-4, 40 * CHUNK)
     grow = 0.5 * isotropic_stress / (2.0 * emod)
     for _ in range(STRESS_REDUCTIONS):
         sigma = float(np.mean(_wall_stress(sim, width, height)))
@@ -346,6 +356,8 @@ def pack_box(
             f"{isotropic_stress:.4g} Pa; the packing is kept (its stress is in the summary)",
             stacklevel=2,
         )
+    if packing_stiffness < 1.0:  # the same forces on the contacts the specimen will have
+        stiffen(sim, width, height, packing_stiffness, contact_emod, kratio, label)
     # 3. floaters: wedge each into its cage (moved and grown to touch three neighbours); the few
     #    that cannot be wedged (against a wall, no fitting cage) are left. This is the last step
     #    before bonding: relaxing a near-jamming packing afterwards turns other discs into

@@ -33,6 +33,31 @@ FRACTION_TOLERANCE = 1e-6  # area fractions must sum to 1 within this (they are 
 # A random 2D packing cannot be denser than hexagonal close packing (porosity 0.093); above 0.4
 # the discs no longer form a connected solid at the low genesis stress.
 POROSITY_RANGE = (0.10, 0.40)
+# softest packing contacts: E*·packing_stiffness >= this × isotropic_stress keeps the packing's
+# overlaps below ~1e-3 of a radius, where the overlap map's first-order geometry holds (at 250
+# the map lost a third of the contacts of a 5,075-disc box; docs/theory.md, "Fine packing")
+MIN_STIFFNESS_OVER_STRESS = 1000.0
+
+
+def check_packing_stiffness(value: object, emod: float, isotropic_stress: float) -> float:
+    """A fraction in (0, 1] whose contacts stay stiff enough for the overlap map (emod and
+    isotropic_stress in Pa, both > 0); else a ValueError naming `packing_stiffness`."""
+    lowest = MIN_STIFFNESS_OVER_STRESS * isotropic_stress / emod
+    allowed = (
+        f"a number in [{lowest:.3g}, 1]" if lowest < 1 else "1 (this rock's contacts are that soft)"
+    )
+    why = (
+        f"{allowed}: at least {MIN_STIFFNESS_OVER_STRESS:g} × isotropic_stress / contact emod, or "
+        "the packing's overlaps outgrow the overlap map"
+    )
+    q = number("packing_stiffness", value, why)
+    if q == 1:  # the contacts' own stiffness: no overlap map, any rock
+        return q
+    if not lowest <= q < 1:
+        raise ValueError(f"packing_stiffness = {value!r} is not allowed: it must be {why}")
+    return q
+
+
 RADIUS_RATIO = 1.66  # default Rmax/Rmin (Potyondy & Cundall 2004)
 
 
@@ -102,6 +127,9 @@ class Rock:
     # False: a plain bonded-particle model (BPM): no grains, every contact its one mineral's
     # bond, no joint (the mineral's grain size is then the disc diameters', 2R_min to 2R_max)
     grain_structure: bool = True
+    # the fine packing's contact stiffness as a fraction of [contact] emod's (1: PFC's own);
+    # below 1 the packing relaxes faster and its overlaps are then scaled to the contacts' own
+    packing_stiffness: float = 1.0
 
     def __post_init__(self) -> None:
         _name("rock name", self.name)
@@ -149,6 +177,7 @@ class Rock:
                 f"reaches {lo} to {hi}"
             )
         finite_positive("isotropic_stress", self.isotropic_stress)
+        check_packing_stiffness(self.packing_stiffness, self.contact.emod, self.isotropic_stress)
         cracked = number("microcrack_fraction", self.microcrack_fraction, "a number in [0, 1)")
         if not (math.isfinite(cracked) and 0 <= cracked < 1):
             raise ValueError(
@@ -232,6 +261,8 @@ class Rock:
                 }
             )
             | ({} if self.grain_structure else {"grain_structure": False})
+            # written only where it is not 1: the dict (cache keys, files) of earlier versions
+            | ({} if self.packing_stiffness == 1 else {"packing_stiffness": self.packing_stiffness})
             | ({"joint_scatter": joint_scatter["scatter"]} if joint_scatter else {})
             | {"minerals": minerals, "notes": dict(self.notes)}
         )
@@ -253,6 +284,7 @@ def _rock_from_dict(data: Mapping[str, Any], source: str) -> Rock:
             "radius_ratio",
             "porosity",
             "isotropic_stress",
+            "packing_stiffness",
             "microcrack_fraction",
             "contact",
             "joint",

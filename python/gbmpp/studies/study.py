@@ -140,7 +140,8 @@ class SweepSpec:
         return default_grain_seed(self.rock, seed, float(shape["width"]), float(shape["height"]))
 
 
-SCALARS = ("radius_min", "radius_ratio", "porosity", "isotropic_stress", "microcrack_fraction")
+SCALARS: tuple[str, ...] = ("radius_min", "radius_ratio", "porosity", "isotropic_stress")
+SCALARS += ("microcrack_fraction", "packing_stiffness")
 TABLES = ("contact", "joint", "boundary_flat_joint", "bond")
 
 

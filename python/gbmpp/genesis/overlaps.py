@@ -1,0 +1,136 @@
+"""Carry a packing made with soft contacts over to stiffer ones at the same contact forces.
+
+A packing relaxed with linear contacts of stiffness q·k holds overlaps δ; the same forces at
+stiffness k need overlaps q·δ. Moving the discs by u (N, 2) and changing the radii by Δr (N,)
+changes the overlap of a pair (i, j) with unit normal n from i to j by Δr_i + Δr_j − n·(u_j − u_i)
+(to first order; the displacements are ~1e-3 of a radius), and that of a disc on a wall with
+inward normal m by Δr_i − m·u_i. One linear equation per contact sets the change to (q − 1)·δ;
+one per near pair (gap below `margin`) keeps its gap, so no new contact appears. With ~2 contacts
+per disc and 3 unknowns per disc the system is underdetermined: LSQR gives its minimum-norm
+solution, the smallest change of the geometry that carries the forces over; Newton steps on the
+exact overlaps remove what the first-order model leaves.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import lsqr
+from scipy.spatial import cKDTree
+
+from gbmpp.engine import Simulation
+
+MAP_MARGIN = 1e-2  # × the smallest radius: near pairs whose gap the overlap map keeps
+
+
+@dataclass(frozen=True)
+class OverlapMap:
+    """The mapped geometry and how well it holds."""
+
+    positions: np.ndarray  # (N, 2) m
+    radii: np.ndarray  # (N,) m
+    contacts: int  # disc–disc and disc–wall contacts mapped
+    near_pairs: int  # pairs and wall gaps below the margin whose gap is kept
+    residual: float  # largest |overlap − its target| after the map (exact geometry), m
+    largest_change: float  # largest |u| or |Δr|, m
+
+
+NEWTON_STEPS = (
+    3  # linear solves: the first leaves the second-order error |u|²/d, the next remove it
+)
+
+
+def _overlaps(
+    pos: np.ndarray, r: np.ndarray, pairs: np.ndarray, walls: np.ndarray, size: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Overlaps (negative: gaps) of disc pairs (P, 2) and of discs on walls (W, 2: row, wall
+    0–3 = left, right, bottom, top of the box [0, size[0]] × [0, size[1]]), (P + W,); the pairs'
+    unit normals from i to j (P, 2); the walls' inward normals (W, 2)."""
+    i, j = pairs[:, 0], pairs[:, 1]
+    d = pos[j] - pos[i]
+    dist = np.linalg.norm(d, axis=1)
+    row, wall = walls[:, 0], walls[:, 1]
+    axis, inward = wall // 2, np.where(wall % 2 == 0, 1.0, -1.0)
+    at = np.where(wall % 2 == 0, 0.0, size[axis])
+    wall_normal = np.zeros((len(row), 2))
+    wall_normal[np.arange(len(row)), axis] = inward
+    overlap = np.concatenate([r[i] + r[j] - dist, r[row] - inward * (pos[row, axis] - at)])
+    return overlap, d / dist[:, None], wall_normal
+
+
+def scale_overlaps(
+    positions: np.ndarray,
+    radii: np.ndarray,
+    width: float,
+    height: float,
+    factor: float,
+    margin: float,
+) -> OverlapMap:
+    """Positions and radii whose every overlap (disc–disc and with the walls of the box
+    [0, width] × [0, height]) is `factor` times the given one, and whose gaps below `margin`
+    (m) are kept (module docstring); Newton steps on the exact overlaps."""
+    pos = np.asarray(positions, dtype=float).copy()
+    r = np.asarray(radii, dtype=float).copy()
+    n = len(r)
+    size = np.array([width, height])
+    pairs = cKDTree(pos).query_pairs(2.0 * float(r.max()) + margin, output_type="ndarray")
+    walls = np.array([(k, w) for w in range(4) for k in range(n)], dtype=np.int64)
+    overlap, _, _ = _overlaps(pos, r, pairs.reshape(-1, 2), walls, size)
+    near = overlap > -margin
+    pairs, walls = pairs[near[: len(pairs)]], walls[near[len(pairs) :]]
+    target = np.where(overlap[near] > 0, factor * overlap[near], overlap[near])
+    m, mw = len(pairs), len(walls)
+    i, j, row = pairs[:, 0], pairs[:, 1], walls[:, 0]
+    rows = np.concatenate([np.tile(np.arange(m), 6), np.tile(m + np.arange(mw), 3)])
+    cols = np.concatenate([i, n + i, j, n + j, 2 * n + i, 2 * n + j, row, n + row, 2 * n + row])
+    start = pos.copy(), r.copy()
+    for _ in range(NEWTON_STEPS):
+        # unknowns: u_x (0..n−1), u_y (n..2n−1), Δr (2n..3n−1)
+        current, normal, wall_normal = _overlaps(pos, r, pairs, walls, size)
+        vals = np.concatenate(
+            [normal[:, 0], normal[:, 1], -normal[:, 0], -normal[:, 1], np.ones(m), np.ones(m)]
+            + [-wall_normal[:, 0], -wall_normal[:, 1], np.ones(mw)]
+        )
+        matrix = sp.csr_matrix((vals, (rows, cols)), shape=(m + mw, 3 * n))
+        change = lsqr(matrix, target - current, atol=1e-14, btol=1e-14, iter_lim=20 * n)[0]
+        pos += np.column_stack([change[:n], change[n : 2 * n]])
+        r += change[2 * n :]
+    current, _, _ = _overlaps(pos, r, pairs, walls, size)
+    moved = np.concatenate([np.abs(pos - start[0]).ravel(), np.abs(r - start[1])])
+    return OverlapMap(
+        positions=pos,
+        radii=r,
+        contacts=int(np.count_nonzero(target > 0)),
+        near_pairs=int(np.count_nonzero(target <= 0)),
+        residual=float(np.max(np.abs(current - target), initial=0.0)),
+        largest_change=float(np.max(moved, initial=0.0)),
+    )
+
+
+def stiffen(
+    sim: Simulation,
+    width: float,
+    height: float,
+    factor: float,
+    emod: float,
+    kratio: float,
+    label: str,
+) -> None:
+    """Scale the packing's overlaps by `factor` and give it `emod`'s contacts: the same forces."""
+    radii = np.array(sim.radii)
+    mapped = scale_overlaps(
+        np.array(sim.positions), radii, width, height, factor, MAP_MARGIN * float(radii.min())
+    )
+    if mapped.residual > 1e-9 * float(radii.min()):
+        warnings.warn(
+            f"{label}: the overlap map misses by {mapped.residual:.3g} m; the packing is kept",
+            stacklevel=4,
+        )
+    sim.positions[:] = mapped.positions
+    sim.set_radii(mapped.radii)
+    sim.set_linear(emod=emod, kratio=kratio, fric=0.0)
+    sim.velocities[:] = 0.0
+    sim.refresh()
