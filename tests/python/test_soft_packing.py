@@ -129,3 +129,12 @@ def test_the_rock_file_writes_the_packing_stiffness_only_where_it_is_not_one():
     soft = dataclasses.replace(rock, packing_stiffness=SOFT)
     assert soft.to_dict()["packing_stiffness"] == SOFT
     assert type(rock).from_dict(soft.to_dict()) == soft
+
+
+@pytest.mark.parametrize("field", ["emod", "isotropic_stress"])
+@pytest.mark.parametrize("value", [0.0, -1.0, float("inf")])
+def test_pack_box_refuses_a_bad_stiffness_or_stress_before_dividing_by_it(field, value):
+    radii = uniform_radii(W * H, 0.16, R_MIN, R_MAX, np.random.default_rng(1))
+    kw = dict(seed=1, emod=EMOD, kratio=2.5, density=2650.0, isotropic_stress=SIGMA0)
+    with pytest.raises(ValueError, match=rf"{field} = .* is not allowed"):
+        pack_box(W, H, radii, **(kw | {field: value}), packing_stiffness=SOFT)

@@ -21,7 +21,7 @@ from tqdm import tqdm
 from gbmpp.engine import MAX_THREADS, Simulation
 from gbmpp.genesis.overlaps import stiffen
 from gbmpp.rocks.model import check_packing_stiffness
-from gbmpp.util.validate import integer
+from gbmpp.util.validate import finite_positive, integer
 
 CHUNK = 250  # steps between equilibrium checks
 # steps at most per relaxation while the stress is brought down: 20,000 discs rarely reach the
@@ -293,6 +293,8 @@ def pack_box(
     whatever the thread count (default: all cores).
     """
     check_threads(threads)
+    finite_positive("emod", emod)  # before the stiffness bound divides by it
+    finite_positive("isotropic_stress", isotropic_stress)
     check_packing_stiffness(packing_stiffness, emod, isotropic_stress)
     rng = np.random.default_rng(seed)
     r = np.asarray(radii, dtype=float).copy()
