@@ -51,8 +51,7 @@ def _read(path: Path) -> Packing | None:
 
 def rock_packing_inputs(rock: Rock, rng: np.random.Generator) -> dict[str, Any]:
     """pack_box's inputs for a packing of `rock`: a seed drawn from `rng` (one draw), the rock's
-    contact stiffness, genesis stress and packing stiffness (where it is not 1: the keys of the
-    packings before it existed), one density for every disc (the packing's geometry
+    contact stiffness and genesis stress, one density for every disc (the packing's geometry
     does not depend on it)."""
     return {
         "seed": int(rng.integers(2**31)),
@@ -60,7 +59,7 @@ def rock_packing_inputs(rock: Rock, rng: np.random.Generator) -> dict[str, Any]:
         "kratio": rock.contact.kratio,
         "density": 2650.0,
         "isotropic_stress": rock.isotropic_stress,
-    } | ({} if rock.packing_stiffness == 1 else {"packing_stiffness": rock.packing_stiffness})
+    }
 
 
 def cached_pack_box(

@@ -221,10 +221,8 @@ def build_grains(
     width, height = outline.width + 2 * pad, outline.height + 2 * pad
     rng = np.random.default_rng(seed)
     radii, minerals = grain_disc_radii(rock, width * height, rng)
-    # only the grain packing's geometry is used: a loose stress band is enough; it keeps the
-    # contacts' own stiffness, so packing_stiffness changes the discs, never the grains
+    # only the grain packing's geometry is used: a loose stress band is enough
     inputs = rock_packing_inputs(rock, rng) | {"stress_tolerance": 0.3}
-    inputs.pop("packing_stiffness", None)
     packing = cached_pack_box(
         packing_cache,
         width,

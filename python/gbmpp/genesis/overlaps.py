@@ -32,15 +32,13 @@ class OverlapMap:
 
     positions: np.ndarray  # (N, 2) m
     radii: np.ndarray  # (N,) m
-    contacts: int  # disc–disc and disc–wall contacts mapped
-    near_pairs: int  # pairs and wall gaps below the margin whose gap is kept
     residual: float  # largest |overlap − its target| after the map (exact geometry), m
     largest_change: float  # largest |u| or |Δr|, m
 
 
-NEWTON_STEPS = (
-    3  # linear solves: the first leaves the second-order error |u|²/d, the next remove it
-)
+# linear solves on the exact overlaps: the first leaves the second-order error |u|²/d, comparable
+# to the scaled overlaps themselves; the next two remove it
+NEWTON_STEPS = 3
 
 
 def _overlaps(
@@ -77,8 +75,9 @@ def scale_overlaps(
     n = len(r)
     size = np.array([width, height])
     pairs = cKDTree(pos).query_pairs(2.0 * float(r.max()) + margin, output_type="ndarray")
-    walls = np.array([(k, w) for w in range(4) for k in range(n)], dtype=np.int64)
-    overlap, _, _ = _overlaps(pos, r, pairs.reshape(-1, 2), walls, size)
+    pairs = pairs.reshape(-1, 2)  # (P, 2) even when empty
+    walls = np.column_stack([np.tile(np.arange(n), 4), np.repeat(np.arange(4), n)])  # every disc
+    overlap, _, _ = _overlaps(pos, r, pairs, walls, size)
     near = overlap > -margin
     pairs, walls = pairs[near[: len(pairs)]], walls[near[len(pairs) :]]
     target = np.where(overlap[near] > 0, factor * overlap[near], overlap[near])
@@ -103,8 +102,6 @@ def scale_overlaps(
     return OverlapMap(
         positions=pos,
         radii=r,
-        contacts=int(np.count_nonzero(target > 0)),
-        near_pairs=int(np.count_nonzero(target <= 0)),
         residual=float(np.max(np.abs(current - target), initial=0.0)),
         largest_change=float(np.max(moved, initial=0.0)),
     )
@@ -127,7 +124,7 @@ def stiffen(
     if mapped.residual > 1e-9 * float(radii.min()):
         warnings.warn(
             f"{label}: the overlap map misses by {mapped.residual:.3g} m; the packing is kept",
-            stacklevel=4,
+            stacklevel=3,
         )
     sim.positions[:] = mapped.positions
     sim.set_radii(mapped.radii)

@@ -108,6 +108,8 @@ def _draws(rock: Rock, outline: Outline, seed: int) -> tuple[np.ndarray, dict[st
         outline.width * outline.height, rock.porosity, rock.radius_min, rock.radius_max, rng
     )
     inputs = rock_packing_inputs(rock, rng)
+    if rock.packing_stiffness != 1:  # the fine packing's alone (the grains keep theirs); absent
+        inputs["packing_stiffness"] = rock.packing_stiffness  # at 1: the keys of earlier caches
     return radii, inputs, int(rng.integers(2**31))
 
 
