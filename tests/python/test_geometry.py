@@ -115,3 +115,16 @@ def test_containment_equals_the_scan_of_every_polygon():
     got = containing_polygon(pts, polys)
     assert np.array_equal(got, expect)
     assert np.count_nonzero(got >= 0) > 1000
+
+
+def test_containment_edge_cases_of_the_grid():
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    far = square + 10.0
+    # every point at one place (a grid of one cell), inside the first polygon only
+    same = np.full((5, 2), 0.5)
+    assert np.array_equal(containing_polygon(same, [far, square]), np.ones(5, dtype=int))
+    # boxes beyond the points on either side: nothing found, nothing out of range
+    pts = np.array([[2.0, 2.0], [3.0, 5.0], [4.0, 3.0]])
+    assert np.array_equal(containing_polygon(pts, [square, far]), -np.ones(3, dtype=int))
+    assert len(containing_polygon(np.zeros((0, 2)), [square])) == 0
+    assert np.array_equal(containing_polygon(pts, []), -np.ones(3, dtype=int))

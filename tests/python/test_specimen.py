@@ -4,6 +4,7 @@ edges, heterogeneity, picture, shapes, determinism, bad input."""
 from __future__ import annotations
 
 import dataclasses
+import time
 
 import numpy as np
 import pytest
@@ -13,6 +14,7 @@ import gbmpp
 from gbmpp.genesis.geometry import containing_polygon
 from gbmpp.genesis.specimen import (
     BOND_GAP,
+    GENESIS_STAGES,
     default_grain_seed,
     joint_normals,
     make_specimen,
@@ -204,3 +206,15 @@ def test_microcracked_specimen_keeps_its_geometry(rock, spec):
     # about 40 % of the ~hundreds of grain pairs: a loose bound, the pairs differ in length
     assert 0.2 < cracked.n_microcracked_joints / cracked.n_joints < 0.6
     assert cracked.summary()["n_microcracked_joints"] == cracked.n_microcracked_joints
+
+
+def test_the_stage_timings_cover_the_genesis(rock):
+    t0 = time.perf_counter()
+    spec = make_specimen(rock, width=0.025, height=0.05, seed=3)
+    wall = time.perf_counter() - t0
+    assert tuple(spec.timings) == GENESIS_STAGES
+    assert all(t >= 0 for t in spec.timings.values())
+    # consecutive laps of one clock: their sum is the genesis less what follows the relaxation
+    assert sum(spec.timings.values()) <= wall
+    assert sum(spec.timings.values()) > 0.5 * wall
+    assert "timings" not in spec.summary()  # the summary stays the same from run to run

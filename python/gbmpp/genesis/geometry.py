@@ -10,6 +10,8 @@ from matplotlib.path import Path
 DISC_SIDES = 720  # a disc outline as a regular 720-gon: area short by 1.3e-5 relative
 # a vertex this far inside a clip edge (relative to the outline's size) needs no clipping there
 CLEAR_INSIDE = 1e-9
+# containing_polygon's grid: cells the size of a typical polygon, at most this many a side
+MAX_CELLS_PER_SIDE = 4096
 
 
 def polygon_area(poly: np.ndarray) -> float:
@@ -91,17 +93,45 @@ class Outline:
 
 def containing_polygon(points: np.ndarray, polygons: list[np.ndarray]) -> np.ndarray:
     """(n,) index of the polygon containing each point, −1 for none, the first one for points on
-    a shared edge (checked in polygon order). Each polygon tests the points of its bounding box,
-    found by bisection in the points sorted by x: O(n log n + polygons × (log n + box))."""
+    a shared edge (checked in polygon order). The points are binned on a grid of cells the size of
+    a typical polygon's box; each polygon tests the points of the cells its bounding box covers:
+    O(n log n + polygons × (log n + box)), whatever the specimen's aspect (a band of x alone
+    holds a whole column of points: O(polygons × n / columns))."""
+    points = np.asarray(points, dtype=float)
     owner = np.full(len(points), -1, dtype=np.int64)
-    by_x = np.argsort(points[:, 0], kind="stable")
-    xs = points[by_x, 0]
+    if len(points) == 0 or not polygons:
+        return owner
+    lo_all = np.array([poly.min(axis=0) for poly in polygons])  # (g, 2) m
+    hi_all = np.array([poly.max(axis=0) for poly in polygons])  # (g, 2) m
+    origin = points.min(axis=0)
+    span = float(np.max(np.ptp(points, axis=0)))
+    # at most MAX_CELLS_PER_SIDE cells a side, however small the polygons
+    cell = max(float(np.median(np.max(hi_all - lo_all, axis=1))), span / MAX_CELLS_PER_SIDE)
+    if not cell > 0:
+        cell = 1.0  # every point at one place
+    ij = np.floor((points - origin) / cell).astype(np.int64)  # (n, 2) cell of each point
+    shape = ij.max(axis=0) + 1
+    key = ij[:, 0] * shape[1] + ij[:, 1]  # cells column by column
+    by_cell = np.argsort(key, kind="stable")
+    keys = key[by_cell]
+    # the cells each box covers (floor is monotone: a point inside the box is inside its cells)
+    first = np.clip(np.floor((lo_all - origin) / cell).astype(np.int64), 0, shape - 1)
+    last = np.clip(np.floor((hi_all - origin) / cell).astype(np.int64), 0, shape - 1)
+    # one (polygon, column) pair per row: the sorted points of its cells are one slice
+    n_cols = last[:, 0] - first[:, 0] + 1
+    ptr = np.concatenate([[0], np.cumsum(n_cols)])
+    of = np.repeat(np.arange(len(polygons)), n_cols)
+    column = (first[of, 0] + np.arange(ptr[-1]) - ptr[of]) * shape[1]
+    starts = np.searchsorted(keys, column + first[of, 1], "left")
+    ends = np.searchsorted(keys, column + last[of, 1], "right")
     for g, poly in enumerate(polygons):
-        lo, hi = poly.min(axis=0), poly.max(axis=0)
+        lo, hi = lo_all[g], hi_all[g]
         # any order: a point's test and its owner do not depend on the others
-        band = by_x[np.searchsorted(xs, lo[0], "left") : np.searchsorted(xs, hi[0], "right")]
-        y = points[band, 1]
-        cand = band[(owner[band] < 0) & (y >= lo[1]) & (y <= hi[1])]
+        rows = range(ptr[g], ptr[g + 1])
+        band = np.concatenate([by_cell[starts[k] : ends[k]] for k in rows])
+        x, y = points[band, 0], points[band, 1]
+        box = (x >= lo[0]) & (x <= hi[0]) & (y >= lo[1]) & (y <= hi[1])
+        cand = band[(owner[band] < 0) & box]
         if len(cand):
             inside = Path(poly).contains_points(points[cand])
             owner[cand[inside]] = g

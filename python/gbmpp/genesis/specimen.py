@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 import numbers
 import os
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -30,6 +31,8 @@ DEFAULT_WIDTH = 0.05
 DEFAULT_HEIGHT = 0.10
 DEFAULT_DIAMETER = 0.05
 BOND_GAP = 1e-5  # × R_min: pairs closer than this get a bond or joint (PFC "bond gap")
+# make_specimen's stages, in order, as Specimen.timings names them
+GENESIS_STAGES = ("fine packing", "grains", "ownership", "links", "relaxation")
 MAX_PARTICLES = 5e6  # beyond this the genesis runs for days: most likely a unit slip
 
 
@@ -51,6 +54,9 @@ class Specimen:
     n_microcracked_joints: int = 0  # joints that start unbonded (rock.microcrack_fraction)
     heterogeneity: dict[str, dict[str, float]] = field(default_factory=dict)
     grain_seed: int | None = None  # the grain structure's seed (None: not recorded, older files)
+    # s of wall time per genesis stage (GENESIS_STAGES; empty for a specimen read from a file).
+    # Not in summary(): it varies from run to run where the specimen does not
+    timings: dict[str, float] = field(default_factory=dict)
 
     @property
     def n_particles(self) -> int:
@@ -194,6 +200,15 @@ def make_specimen(
             "(check the units: metres)"
         )
 
+    timings: dict[str, float] = {}
+    mark = time.perf_counter()
+
+    def lap(stage: str) -> None:
+        nonlocal mark
+        now = time.perf_counter()
+        timings[stage] = now - mark
+        mark = now
+
     # fine packing (the specimen's discs), then the disc cut for a Brazilian specimen
     radii, inputs, drawn = _draws(rock, outline, seed)
     packing = cached_pack_box(
@@ -210,6 +225,7 @@ def make_specimen(
     if shape == "disc":
         keep = outline.contains(pos)
         pos, rad = pos[keep], rad[keep]
+    lap("fine packing")
 
     grain_seed = drawn if grain_seed is None else int(grain_seed)
     if not rock.grain_structure:  # a bonded-particle model: the outline is its only "grain"
@@ -224,12 +240,14 @@ def make_specimen(
             threads=threads,
             packing_cache=packing_cache,
         )
+    lap("grains")
     owner = containing_polygon(pos, grains.polygons)
     lost = np.flatnonzero(owner < 0)
     if len(lost):  # on the outline's edge, outside every clipped polygon: the nearest seed
         d2 = ((pos[lost, None, :] - grains.seeds[None, :, :]) ** 2).sum(axis=2)
         owner[lost] = np.argmin(d2 - grains.seed_radii[None, :] ** 2, axis=1)
     mineral = grains.mineral[owner]
+    lap("ownership")
 
     sim = Simulation(damping=0.7, num_threads=threads or os.cpu_count() or 1)
     # the lab tests report no energies: skip their bookkeeping (the motion is identical, tested);
@@ -287,11 +305,13 @@ def make_specimen(
             bonded=rock.joint.bonded & ~cracked,
             factors=joint_factors,
         )
+    lap("links")
     # the vessel is gone: relax the locked-in genesis stress into the bonds
     for _ in range(40):
         sim.run(250)
         if sim.force_ratio() < 1e-4:
             break
+    lap("relaxation")
 
     spec = Specimen(
         rock,
@@ -307,6 +327,7 @@ def make_specimen(
         fallback,
         int(cracked.sum()),
         grain_seed=grain_seed,
+        timings=timings,
     )
     whole = ~grains.clipped
     # a BPM's grains are its discs: H over the disc diameters
