@@ -54,7 +54,8 @@ def main() -> None:
     ap.add_argument("--out", default="chaos.csv")
     args = ap.parse_args()
     print(header(f"{args.workers} workers × 1 thread"))
-    rock = rocks.get("ldb-granite").to_dict()
+    # the validation's rock (packing_stiffness 1): k = 0 repeats its rows
+    rock = rocks.get("ldb-granite-2026-12-17").to_dict()
     tasks = [
         Task(
             name=f"chaos-{seed}-{k}",

@@ -56,14 +56,16 @@ def small_rock():
     """LdB granite at a coarser resolution, for fast specimen tests: discs of 0.4–0.66 mm and
     grains of 2–5 mm (so every grain holds several discs), with the uncalibrated micro-parameters
     of Potyondy & Cundall's BPM (pb 157 MPa, joints half of it): the mechanics tests stay
-    independent of the preset's calibration, and a UCS of it peaks at ~100 MPa in few steps."""
+    independent of the preset's calibration, and a UCS of it peaks at ~100 MPa in few steps.
+    Its packing is PFC's (packing_stiffness 1, the 2026-12-17 preset's): the specimens of the
+    tests did not change when the preset's packing did."""
     import dataclasses
 
     from gbmpp import rocks
     from gbmpp.engine import ParallelBond, SmoothJoint
     from gbmpp.rocks import GrainSize
 
-    rock = rocks.ldb_granite()
+    rock = rocks.get("ldb-granite-2026-12-17")
     bond = ParallelBond(pb_emod=62e9, pb_kratio=2.5, pb_ten=157e6, pb_coh=157e6, pb_fa=0.0)
     sj_kn = 62e9 / (2 * 0.27e-3 * (1 + 1.66) / 2)
     joint = SmoothJoint(

@@ -11,7 +11,9 @@ from gbmpp import rocks
 from gbmpp.rocks import GrainSize, Rock
 
 
-@pytest.mark.parametrize("name", ["ldb-granite", "ldb-granite-2026-12-14"])
+@pytest.mark.parametrize(
+    "name", ["ldb-granite", "ldb-granite-2026-12-17", "ldb-granite-2026-12-14"]
+)
 def test_ldb_preset_is_valid_and_sourced(name):
     rock = rocks.get(name)
     assert rock.name == name
@@ -41,6 +43,15 @@ def test_ldb_preset_is_valid_and_sourced(name):
     assert quoted, rock.notes["bond"]
     assert mean == pytest.approx(float(quoted.group(1)) * 1e9, rel=1e-3)  # the note's figure
     assert rocks.get(name) == rocks.presets.preset(name)
+
+
+def test_the_preset_is_its_2026_12_17_rock_packed_on_soft_contacts():
+    # adopted by the plan of docs/validation.md; the dated preset keeps the rows before it
+    now, then = rocks.get("ldb-granite"), rocks.get("ldb-granite-2026-12-17")
+    assert now.packing_stiffness == 0.004 and then.packing_stiffness == 1.0
+    same = dataclasses.replace(now, name=then.name, notes=then.notes, packing_stiffness=1.0)
+    assert same == then
+    assert "Adopted 2026-12-18" in now.notes["packing_stiffness"]
 
 
 def test_toml_round_trip(tmp_path):
@@ -110,7 +121,7 @@ def test_unknown_rock():
     with pytest.raises(
         ValueError,
         match=r"unknown rock 'granite-x': use one of "
-        r"\['ldb-granite', 'ldb-granite-2026-12-14', 'pc2004-bpm'\]",
+        r"\['ldb-granite', 'ldb-granite-2026-12-14', 'ldb-granite-2026-12-17', 'pc2004-bpm'\]",
     ):
         rocks.get("granite-x")
 

@@ -105,7 +105,7 @@ def test_a_soft_packing_is_deterministic_for_any_thread_count(soft):
 
 def test_the_grains_do_not_depend_on_the_packing_stiffness():
     # the grain packing keeps the contacts' stiffness: a seed's grains are the same polygons
-    rock = dataclasses.replace(rocks.ldb_granite(), radius_min=0.3e-3)  # ~1,000 discs
+    rock = dataclasses.replace(rocks.get("ldb-granite-2026-12-17"), radius_min=0.3e-3)  # ~1,000
     kw = dict(width=0.012, height=0.012, seed=2, threads=1)
     stiff = make_specimen(rock, **kw)
     soft = make_specimen(dataclasses.replace(rock, packing_stiffness=SOFT), **kw)
@@ -124,8 +124,8 @@ def test_bad_packing_stiffness_is_refused_naming_the_field(value):
 
 
 def test_the_rock_file_writes_the_packing_stiffness_only_where_it_is_not_one():
-    rock = rocks.ldb_granite()
-    assert "packing_stiffness" not in rock.to_dict()
+    rock = rocks.get("ldb-granite-2026-12-17")  # packing_stiffness 1
+    assert rock.packing_stiffness == 1 and "packing_stiffness" not in rock.to_dict()
     soft = dataclasses.replace(rock, packing_stiffness=SOFT)
     assert soft.to_dict()["packing_stiffness"] == SOFT
     assert type(rock).from_dict(soft.to_dict()) == soft
