@@ -120,7 +120,7 @@ def test_containment_equals_the_scan_of_every_polygon():
 def test_containment_edge_cases_of_the_grid():
     square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
     far = square + 10.0
-    # every point at one place (a grid of one cell), inside the first polygon only
+    # every point at one place (a grid of one cell), inside the second polygon only
     same = np.full((5, 2), 0.5)
     assert np.array_equal(containing_polygon(same, [far, square]), np.ones(5, dtype=int))
     # boxes beyond the points on either side: nothing found, nothing out of range
