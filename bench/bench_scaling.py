@@ -24,7 +24,7 @@ from gbmpp import rocks
 from gbmpp.genesis.specimen import GENESIS_STAGES, make_specimen
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_step import header  # noqa: E402  (a sibling script, not a package)
+from bench_step import calibrated_run, header  # noqa: E402  (a sibling script, not a package)
 
 # the preset's 50 × 100 mm specimen holds this many discs (bench/RESULTS.md, "Specimen genesis")
 REFERENCE_DISCS = 20_301
@@ -55,13 +55,7 @@ def one_size(n: int, seed: int, threads: int | None, stiffness: float | None, se
     discs = spec.n_particles
     sim = spec.sim
     relaxation_steps = sim.step  # the specimen's engine has run only its relaxation
-    t0 = time.perf_counter()
-    sim.run(20)  # warm-up, and the calibration of the timed step count
-    per_step = max((time.perf_counter() - t0) / 20, 1e-6)
-    steps = max(20, int(secs / per_step))
-    t0 = time.perf_counter()
-    sim.run(steps)
-    step_s = time.perf_counter() - t0
+    steps, step_s = calibrated_run(sim, 20, secs)
     return {
         "requested": n,
         "discs": discs,

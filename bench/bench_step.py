@@ -79,6 +79,23 @@ def bonded_discs(pos: np.ndarray, a: float, threads: int, gap: float) -> gbmpp.S
     return sim
 
 
+def nice(steps: float) -> int:
+    """Two significant figures, at least 10."""
+    return int(float(f"{max(10.0, steps):.2g}"))
+
+
+def calibrated_run(sim: gbmpp.Simulation, calibration: int, target: float) -> tuple[int, float]:
+    """Run `calibration` steps (also the warm-up), then as many as take about `target` s at
+    their rate (two significant figures); returns those steps and their wall time, s."""
+    t0 = time.perf_counter()
+    sim.run(calibration)
+    per_step = max((time.perf_counter() - t0) / calibration, 1e-9)
+    steps = nice(target / per_step)
+    t0 = time.perf_counter()
+    sim.run(steps)
+    return steps, time.perf_counter() - t0
+
+
 def measure(sim: gbmpp.Simulation, steps: int, warmup: int) -> float:
     sim.run(warmup)
     t0 = time.perf_counter()

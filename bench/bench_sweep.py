@@ -33,11 +33,6 @@ def lattice_shape(n: int) -> tuple[int, int]:
     return max(1, round(n / (2 * ny))), ny
 
 
-def nice(steps: float) -> int:
-    """Two significant figures, at least 10."""
-    return int(float(f"{max(10.0, steps):.2g}"))
-
-
 def point(scene: str, n: int, threads: int, target: float, energy: bool, guess: float) -> dict:
     nx, ny = lattice_shape(n)
     t0 = time.perf_counter()
@@ -45,14 +40,8 @@ def point(scene: str, n: int, threads: int, target: float, energy: bool, guess: 
     sim.track_energy = energy
     setup = time.perf_counter() - t0
     n = sim.n_particles
-    cal = nice(0.1 * target * guess / n)  # ~10 % of the target at the guessed rate
-    t0 = time.perf_counter()
-    sim.run(cal)
-    per_step = (time.perf_counter() - t0) / cal
-    steps = nice(target / per_step)
-    t0 = time.perf_counter()
-    sim.run(steps)
-    wall = time.perf_counter() - t0
+    cal = bench_step.nice(0.1 * target * guess / n)  # ~10 % of the target at the guessed rate
+    steps, wall = bench_step.calibrated_run(sim, cal, target)
     return {
         "n": n,
         "steps": steps,
