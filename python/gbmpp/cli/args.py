@@ -108,7 +108,10 @@ def add_specimen_args(p: argparse.ArgumentParser, shape: str, test: bool = True)
         help="grain polygons: voids of the grain packing (Potyondy) or Laguerre",
     )
     p.add_argument(
-        "--threads", type=thread_count, default=None, help="OpenMP threads (default: all)"
+        "--threads",
+        type=thread_count,
+        default=None,
+        help="OpenMP threads (default: the cores other gbmpp runs leave free)",
     )
     p.add_argument("--out", type=Path, default=Path("out"), help="output directory")
     p.add_argument(

@@ -53,7 +53,10 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
         f"{QUICK_STRAIN_RATE:g})",
     )
     ap.add_argument(
-        "--threads", type=thread_count, default=None, help="OpenMP threads (default: all)"
+        "--threads",
+        type=thread_count,
+        default=None,
+        help="OpenMP threads (default: the cores other gbmpp runs leave free)",
     )
     ap.add_argument(
         "--out",

@@ -16,6 +16,7 @@ from gbmpp import _core
 from gbmpp._core import SimulationError, has_openmp, source_commit
 from gbmpp.engine.convert import ArrayLike, as_column, as_vec2, real
 from gbmpp.engine.linking import LinkTables
+from gbmpp.engine.sharing import PROCESS_SHARE
 from gbmpp.util.validate import float_array, integer, tag_array
 
 __all__ = [
@@ -48,7 +49,10 @@ class Simulation(LinkTables):
         thickness: out-of-plane disc thickness t [m] (mass = ρ·π·R²·t).
         damping: local (Cundall) damping α in [0, 1); 0.7 is the PFC rock default.
         gravity: body acceleration (gx, gy) [m/s²].
-        num_threads: OpenMP threads; results are identical for any count.
+        num_threads: OpenMP threads (default 1); results are identical for any count.
+        share_cores: instead of a fixed count, step with the cores other gbmpp processes leave
+            free, read again between ``run`` calls (gbmpp.engine.sharing); setting
+            ``num_threads`` later fixes the count.
     """
 
     def __init__(
@@ -58,13 +62,22 @@ class Simulation(LinkTables):
         damping: float = 0.7,
         gravity: ArrayLike = (0.0, 0.0),
         num_threads: int | None = None,
+        share_cores: bool = False,
     ) -> None:
+        if share_cores and num_threads is not None:
+            raise ValueError(
+                f"num_threads = {num_threads} with share_cores = True is not allowed: "
+                "a shared simulation picks its own count (give one or the other)"
+            )
         self._core = _core.Simulation()
         self._core.thickness = real("thickness", thickness)
         self._core.damping = real("damping", damping)
         self._core.gravity = as_vec2(gravity, "gravity")
+        self._sharing = bool(share_cores)
         if num_threads is not None:
             self.num_threads = num_threads
+        elif self._sharing:
+            self._core.num_threads = PROCESS_SHARE.refresh(1, True, force=True)
 
     # ------------------------------------------------------------------ building
     def add_discs(self, positions: ArrayLike, radius: ArrayLike, density: ArrayLike) -> np.ndarray:
@@ -223,6 +236,12 @@ class Simulation(LinkTables):
     @num_threads.setter
     def num_threads(self, n: int) -> None:
         self._core.num_threads = integer("threads", n, 1, MAX_THREADS)
+        self._sharing = False  # a count given is kept
+
+    @property
+    def shares_cores(self) -> bool:
+        """Whether the thread count follows the cores other gbmpp runs leave free."""
+        return self._sharing
 
     @property
     def timestep(self) -> float:
@@ -267,8 +286,14 @@ class Simulation(LinkTables):
 
     # ------------------------------------------------------------------ running
     def run(self, n_steps: int) -> None:
-        """Advance ``n_steps`` timesteps in C++ (the GIL is released)."""
-        self._core.run(integer("n_steps", n_steps, 0, MAX_STEPS))
+        """Advance ``n_steps`` timesteps in C++ (the GIL is released). First, at most once a
+        second, the process's heartbeat in the core-sharing registry, and a shared simulation's
+        new thread count."""
+        n = integer("n_steps", n_steps, 0, MAX_STEPS)
+        threads = PROCESS_SHARE.refresh(self._core.num_threads, self._sharing)
+        if threads != self._core.num_threads:
+            self._core.num_threads = threads
+        self._core.run(n)
 
     @property
     def step(self) -> int:

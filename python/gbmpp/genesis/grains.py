@@ -211,9 +211,9 @@ def build_grains(
     packing_cache: str | Path | None = None,
 ) -> GrainStructure:
     """Grain polygons over `outline` for `rock`; deterministic for a seed. threads: for the
-    grain-disc packing (default all cores; a process-pool worker must pass its share, or its
-    OpenMP threads oversubscribe the cores and every step slows many-fold). packing_cache: a folder
-    for the grain-disc packing (gbmpp.genesis.cache), the same structure with or without it."""
+    grain-disc packing (default: the cores other gbmpp runs leave free, gbmpp.engine.sharing; a
+    process-pool worker passes its share). packing_cache: a folder for the grain-disc packing
+    (gbmpp.genesis.cache), the same structure with or without it."""
     if method not in METHODS:
         raise ValueError(f"grain method = {method!r} is not allowed: use one of {METHODS}")
     d_max = max(m.grain_size.d_max for m in rock.minerals)

@@ -8,7 +8,6 @@ Python only orchestrates: the engine steps in chunks of hundreds of steps.
 
 from __future__ import annotations
 
-import os
 import warnings
 from dataclasses import dataclass
 from typing import Any
@@ -34,7 +33,8 @@ STRESS_REDUCTIONS = 60  # radius reductions at most to bring the stress into its
 
 
 def check_threads(threads: object) -> None:
-    """None (all cores) or an integer in [1, MAX_THREADS]; else a ValueError naming `threads`."""
+    """None (share the cores, gbmpp.engine.sharing) or an integer in [1, MAX_THREADS]; else a
+    ValueError naming `threads`."""
     if threads is not None:
         integer("threads", threads, 1, MAX_THREADS)
 
@@ -172,7 +172,8 @@ def pack_vessel(
     the packing's overlaps are then scaled to emod's contacts at the same forces (the stress
     stays; docs/theory.md, "Fine packing").
     The vessel keeps its size; the stress is set by the radii. Deterministic for a seed,
-    whatever the thread count (default: all cores).
+    whatever the thread count (default: the cores other gbmpp runs leave free,
+    gbmpp.engine.sharing).
     """
     check_threads(threads)
     finite_positive("emod", emod)  # before the stiffness bound divides by it
@@ -183,7 +184,9 @@ def pack_vessel(
     n = len(r)
     start = 0.5
     pos = vessel.place(start * r, rng)
-    sim = Simulation(damping=0.7, thickness=thickness, num_threads=threads or os.cpu_count() or 1)
+    sim = Simulation(
+        damping=0.7, thickness=thickness, num_threads=threads, share_cores=threads is None
+    )
     sim.add_discs(pos, start * r, density)
     # neighbours close in memory: the random placement would make every step cache-bound (the
     # packing is returned in the input order all the same)

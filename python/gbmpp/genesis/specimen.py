@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import math
 import numbers
-import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -270,7 +269,7 @@ def make_specimen(
     mineral = grains.mineral[owner]
     lap("ownership")
 
-    sim = Simulation(damping=0.7, num_threads=threads or os.cpu_count() or 1)
+    sim = Simulation(damping=0.7, num_threads=threads, share_cores=threads is None)
     # the lab tests report no energies: skip their bookkeeping (the motion is identical, tested);
     # set spec.sim.track_energy = True to have them
     sim.track_energy = False

@@ -13,7 +13,6 @@ needs no saving: the seed is kept with the specimen.
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 from typing import Any
 
@@ -165,7 +164,7 @@ def _read(
     path = Path(path)
     if not path.is_file():
         raise ValueError(f"{path}: no such file")
-    sim = Simulation(num_threads=threads or os.cpu_count() or 1)
+    sim = Simulation(num_threads=threads, share_cores=threads is None)
     data, attrs = sim.load_checkpoint(path)
     if attrs.get("format") != fmt:
         raise ValueError(
@@ -206,7 +205,8 @@ def _rebuild_specimen(
 
 def load_specimen(path: str | Path, threads: int | None = None) -> Specimen:
     """Read a file written by save_specimen (a damaged file gives a ValueError naming it).
-    threads: OpenMP threads (default: all cores)."""
+    threads: OpenMP threads (default: the cores other gbmpp runs leave free,
+    gbmpp.engine.sharing)."""
     sim, data, attrs = _read(path, SPECIMEN_FORMAT, threads)
     return _rebuild_specimen(path, data, attrs, sim)
 

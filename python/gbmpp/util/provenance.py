@@ -45,8 +45,9 @@ def numpy_simd() -> list[str]:
 
 
 def run_record(threads: int, commit: str) -> dict[str, Any]:
-    """The ``run`` entry of a summary; `threads`: the engine's OpenMP threads; `commit`: the git
-    commit the engine was built from (gbmpp.engine.SOURCE_COMMIT)."""
+    """The ``run`` entry of a summary; `threads`: the engine's OpenMP threads at the end (a
+    run that shares the cores may have used other counts before; no result depends on it);
+    `commit`: the git commit the engine was built from (gbmpp.engine.SOURCE_COMMIT)."""
     versions: dict[str, str | None] = {}
     for name in PACKAGES:
         try:
