@@ -61,7 +61,7 @@ def main() -> None:
         subprocess.run([*cmd, "--force", "--quiet"], env=env(), check=True)
     peaks = set()
     for name, threads in (("fixed, every core", cores), ("default (shared)", None)):
-        (alone, peak), = ucs_runs(specimen, [work / "alone"], threads)
+        ((alone, peak),) = ucs_runs(specimen, [work / "alone"], threads)
         peaks.add(peak)
         print(f"mode={name!r} copies=1 wall_s={alone:.1f} peak_MPa={peak / 1e6:.3f}")
         for k, (wall, peak) in enumerate(ucs_runs(specimen, [work / "a", work / "b"], threads)):
