@@ -125,3 +125,17 @@ def test_a_count_changed_between_runs_changes_no_result():
     np.testing.assert_array_equal(fixed.positions, varied.positions)
     np.testing.assert_array_equal(fixed.velocities, varied.velocities)
     assert len(fixed.contacts()) > 0 and np.abs(fixed.velocities).max() > 0
+
+
+def test_a_forked_child_writes_its_own_entry_at_once(folder, monkeypatch):
+    """A pool worker forked from a process that refreshed a moment ago must not inherit its
+    throttle (and so its entry): the pid is checked before the once-a-second rule."""
+    monkeypatch.setattr(sharing, "REFRESH_S", 3600.0)
+    share = CoreShare()
+    share.refresh(1, False, force=True)
+    parent = os.getpid()
+    monkeypatch.setattr(sharing.os, "getpid", lambda: parent + 1)  # as seen in the child
+    share.refresh(1, False)  # within the hour: only a new pid makes it write
+    assert sorted(os.listdir(folder)) == sorted([str(parent), str(parent + 1)])
+    share.leave()
+    assert sorted(os.listdir(folder)) == [str(parent)]  # the child's leave() takes its own

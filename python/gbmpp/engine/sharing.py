@@ -109,32 +109,41 @@ class CoreShare:
 
     def __init__(self, folder: Path | None = None) -> None:
         self.folder = folder
+        self._reset()
+
+    def _reset(self) -> None:
+        self.pid = os.getpid()  # a forked child starts its own entry (_reset again)
         self.last = -float("inf")  # time.monotonic() of the last refresh
         self.threads = 0  # the count this process last chose (0: none yet)
         self.registered = False  # leave() is registered to run at exit
+        self.written: set[Path] = set()  # the registries this process has an entry in
 
     def refresh(self, threads: int, sharing: bool, force: bool = False) -> int:
         """Heartbeat with `threads` (fixed) or, `sharing`, the fair share; returns the count to
         step with. Reads and writes the registry at most every ``REFRESH_S`` unless `force`."""
+        if os.getpid() != self.pid:
+            self._reset()
         now = time.monotonic()
         if not force and now - self.last < REFRESH_S and self.threads:
             return self.threads if sharing else threads
         self.last = now
         folder = self.folder or registry()
-        me = os.getpid()
+        me = self.pid
         chosen = threads
         if sharing:
             chosen = fair_share(me, read_others(folder, me, time.time()), machine_cores())
         self.threads = chosen
-        if self._write(folder, me, chosen, sharing) and not self.registered:
-            atexit.register(self.leave)
-            self.registered = True
+        if self._write(folder, me, chosen, sharing):
+            self.written.add(folder)
+            if not self.registered:
+                atexit.register(self.leave)
+                self.registered = True
         return chosen
 
     def leave(self) -> None:
-        """Remove this process's entry (at exit)."""
-        folder = self.folder or registry()
-        (folder / str(os.getpid())).unlink(missing_ok=True)
+        """Remove this process's entries (at exit)."""
+        for folder in self.written:
+            (folder / str(os.getpid())).unlink(missing_ok=True)
 
     @staticmethod
     def _write(folder: Path, me: int, threads: int, sharing: bool) -> bool:
