@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import re
 import warnings
 from pathlib import Path
@@ -83,6 +84,19 @@ def small_rock():
         for m, s in zip(rock.minerals, sizes, strict=True)
     )
     return dataclasses.replace(rock, minerals=minerals, radius_min=0.4e-3, joint=joint)
+
+
+@pytest.fixture(autouse=True, scope="session")
+def private_core_registry(tmp_path_factory):
+    """The suite's simulations keep their core-sharing entries in a registry of their own, so a
+    study running beside the tests is not told to make room for them (gbmpp.engine.sharing)."""
+    old = os.environ.get("GBMPP_SHARE_DIR")
+    os.environ["GBMPP_SHARE_DIR"] = str(tmp_path_factory.mktemp("core-registry"))
+    yield
+    if old is None:
+        os.environ.pop("GBMPP_SHARE_DIR", None)
+    else:
+        os.environ["GBMPP_SHARE_DIR"] = old
 
 
 def pytest_addoption(parser):
