@@ -49,10 +49,16 @@ def cases(base: gbmpp.Rock) -> dict[str, gbmpp.Rock]:
     }
 
 
-def loaded_to(rock: gbmpp.Rock, seed: int, grain_seed: int, stress: float):
+def loaded_to(rock: gbmpp.Rock, seed: int, grain_seed: int, stress: float, grains: str):
     """The specimen stopped at the first chunk past axial `stress` (Pa), and that stress."""
     spec = gbmpp.make_specimen(
-        rock, width=WIDTH, height=HEIGHT, seed=seed, grain_seed=grain_seed, threads=1
+        rock,
+        width=WIDTH,
+        height=HEIGHT,
+        seed=seed,
+        grain_seed=grain_seed,
+        grain_method=grains,
+        threads=1,
     )
 
     class StopAt(Control):
@@ -74,17 +80,18 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=11)
     ap.add_argument("--stresses", type=float, nargs="+", default=[20.0, 30.0], help="MPa")
     ap.add_argument("--cases", nargs="+", default=None, help="default: all")
+    ap.add_argument("--grains", default="voids", help="grain method (voids, laguerre)")
     args = ap.parse_args()
     base = gbmpp.rocks.get("ldb-granite")
     grain_seed = default_grain_seed(base, args.seed, WIDTH, HEIGHT)
     table = cases(base)
     for name in args.cases or list(table):
         for target in args.stresses:
-            spec, axial = loaded_to(table[name], args.seed, grain_seed, target * 1e6)
+            spec, axial = loaded_to(table[name], args.seed, grain_seed, target * 1e6, args.grains)
             t = facet_table(spec)
             hot = int(np.sum(t["facet_mean"] > 0.5 * np.median(t["ten"])))
             print(
-                f"{name}, seed {args.seed}, axial {axial / 1e6:.1f} MPa: cracks "
+                f"{name}, {args.grains} grains, seed {args.seed}, axial {axial / 1e6:.1f} MPa: cracks "
                 f"{spec.sim.crack_counts()['cracks']}, between-facet share "
                 f"{between_share(t['sigma'], t['facet']):.2f}, tension / axial: joint max "
                 f"{t['sigma'].max() / axial:.3f}, facet max {t['facet_mean'].max() / axial:.3f}, "

@@ -1,5 +1,5 @@
-"""Sweep files' parameter-study cases ([cases.scale]), the disc tests' vessel, and a killed
-sweep's workers."""
+"""Sweep files' parameter-study cases ([cases.scale]), the disc tests' vessel, the grain
+method, and a killed sweep's workers."""
 
 from __future__ import annotations
 
@@ -87,6 +87,34 @@ def test_a_polygon_vessel_task_builds_the_polygon_specimen():
     assert row["status"] == "ok" and row["n_particles"] == spec.n_particles
     box = make_specimen(rock, shape="disc", diameter=0.02, seed=3)
     assert row["n_particles"] != box.n_particles  # it is another packing
+
+
+def test_a_grain_method_reaches_every_task_and_keeps_the_voids_keys():
+    """[specimen] grains = "laguerre": every task carries it (and a column saying so); a voids
+    task's key is the one it had before the field existed (the pinned key above holds)."""
+    data = {"seeds": [1], "tests": ["ucs", "brazilian"], "specimen": {"grains": "laguerre"}}
+    tasks = sweep_from_dict(data).tasks()
+    assert [t.grain_method for t in tasks] == ["laguerre", "laguerre"]
+    assert all(t.labels["grains"] == "laguerre" for t in tasks)
+    voids = dataclasses.replace(tasks[0], grain_method="voids")
+    assert resume.task_key(tasks[0]) != resume.task_key(voids)
+    plain = sweep_from_dict({"seeds": [1]}).tasks()[0]
+    assert plain.grain_method == "voids" and "grains" not in plain.labels
+    with pytest.raises(ValueError, match=r"specimen.grains = 'hexagons' is not allowed"):
+        sweep_from_dict({"specimen": {"grains": "hexagons"}}, "s.toml")
+    with pytest.raises(ValueError, match=r"grain_method = 'squares' is not allowed"):
+        dataclasses.replace(voids, grain_method="squares")
+
+
+def test_a_laguerre_task_builds_the_laguerre_specimen():
+    rock = tiny_rock()
+    size = {"width": 0.015, "height": 0.03}
+    task = Task("l", rock.to_dict(), "ucs", 4, size, {}, {}, None, "box", "laguerre")
+    row = run_task(task)
+    lag = make_specimen(rock, width=0.015, height=0.03, seed=4, grain_method="laguerre")
+    voids = make_specimen(rock, width=0.015, height=0.03, seed=4)
+    assert row["status"] == "ok" and row["n_grains"] == lag.n_grains
+    assert row["n_joints"] == lag.n_joints != voids.n_joints  # other grains, other boundaries
 
 
 _PID_DIR = "GBMPP_TEST_PID_DIR"

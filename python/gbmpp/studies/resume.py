@@ -40,8 +40,9 @@ def _plain(value: Any) -> Any:
 def task_key(task: Task) -> str:
     """A hex digest of the task and the gbmpp version (24 hex digits: 96 bits)."""
     payload = {"format": KEY_FORMAT, "gbmpp": __version__, **dataclasses.asdict(task)}
-    if task.disc_vessel == "box":  # the default: the keys of the records made before it existed
-        del payload["disc_vessel"]
+    for name, default in (("disc_vessel", "box"), ("grain_method", "voids")):
+        if payload[name] == default:  # the default: the keys of the records made before it
+            del payload[name]
     text = json.dumps(payload, sort_keys=True, default=_plain)
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 

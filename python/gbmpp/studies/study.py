@@ -16,6 +16,7 @@ the seeds and straight-line fits of each quantity against the realised H.
     width = 0.05
     height = 0.10
     disc_vessel = "box"       # optional: "polygon" packs the disc tests' specimens in a 32-gon
+    grains = "voids"          # optional: the grain method of every specimen (or "laguerre")
     [ucs]                     # keyword arguments of the protocol (SI units)
     strain_rate = 2.0
     [[cases]]
@@ -50,7 +51,7 @@ import numpy as np
 from gbmpp import rocks
 from gbmpp.analysis import THRESHOLD_STRESSES
 from gbmpp.genesis import default_grain_seed
-from gbmpp.genesis.grains import grain_inputs
+from gbmpp.genesis.grains import METHODS, grain_inputs
 from gbmpp.genesis.specimen import VESSELS
 from gbmpp.protocols.registry import protocol_arguments
 from gbmpp.rocks import Rock
@@ -60,7 +61,7 @@ from gbmpp.studies.case_values import scale_values, set_values
 from gbmpp.studies.sweep import TESTS, Task, specimen_shape
 from gbmpp.studies.tables import group_stats
 from gbmpp.studies.targets import CalibrationSpec, load_spec
-from gbmpp.util.config import check_table, read_toml, seed_list, specimen_sizes
+from gbmpp.util.config import check_table, pop_choice, read_toml, seed_list, specimen_sizes
 from gbmpp.util.validate import finite
 
 # quantities summarised per case (the row columns of gbmpp.studies.sweep.result_row)
@@ -113,6 +114,7 @@ class SweepSpec:
     targets: CalibrationSpec | None = None  # the bands each case is judged against
     analysis: str | None = None  # one of ANALYSES, run on the table
     disc_vessel: str = "box"  # the fine packing's vessel of the disc tests ([specimen])
+    grain_method: str = "voids"  # every specimen's grain polygons ([specimen] grains)
 
     def tasks(self) -> list[Task]:
         out = []
@@ -125,6 +127,8 @@ class SweepSpec:
                     labels = {"case": case.name, **dict(case.labels)}
                     if vessel != "box":  # a column only where it is not the default
                         labels["disc_vessel"] = vessel
+                    if self.grain_method != "voids":
+                        labels["grains"] = self.grain_method
                     out.append(
                         Task(
                             f"{case.name}/{test}/{seed}",
@@ -136,6 +140,7 @@ class SweepSpec:
                             labels,
                             self._grain_seed(seed, test),
                             vessel,
+                            self.grain_method,
                         )
                     )
         return out
@@ -241,14 +246,9 @@ def sweep_from_dict(
     if not isinstance(hold, bool):
         raise ValueError(f"{source}: hold_grains = {hold!r} is not allowed: true or false")
     specimen = data.get("specimen", {})
-    vessel = "box"
-    if isinstance(specimen, Mapping) and "disc_vessel" in specimen:
-        specimen = dict(specimen)
-        vessel = specimen.pop("disc_vessel")
-        if vessel not in VESSELS:
-            raise ValueError(
-                f"{source}: specimen.disc_vessel = {vessel!r} is not allowed: one of {VESSELS}"
-            )
+    specimen = dict(specimen) if isinstance(specimen, Mapping) else specimen
+    vessel = pop_choice(f"{source}: specimen", specimen, "disc_vessel", VESSELS)
+    method = pop_choice(f"{source}: specimen", specimen, "grains", METHODS)
     size = specimen_sizes(source, specimen)
     params = {}
     for t in TESTS:  # a protocol's keyword arguments, checked by name here, by value when it runs
@@ -282,9 +282,8 @@ def sweep_from_dict(
         raise ValueError(
             f"{source}: analysis = {analysis!r} is not allowed: one of {list(ANALYSES)}"
         )
-    return SweepSpec(
-        base, cases, seeds, list(tests), size, params, retries, hold, targets, analysis, vessel
-    )
+    spec = SweepSpec(base, cases, seeds, list(tests), size, params, retries, hold, targets)
+    return dataclasses.replace(spec, analysis=analysis, disc_vessel=vessel, grain_method=method)
 
 
 def fit_line(x: Sequence[float], y: Sequence[float]) -> dict[str, float]:

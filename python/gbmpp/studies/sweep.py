@@ -31,6 +31,7 @@ import numpy as np
 from gbmpp.analysis import THRESHOLD_STRESSES
 from gbmpp.engine import CRACK_COUNTS, CrackFamily, CrackMode
 from gbmpp.genesis import DEFAULT_DIAMETER, DEFAULT_HEIGHT, DEFAULT_WIDTH, make_specimen
+from gbmpp.genesis.grains import METHODS
 from gbmpp.genesis.specimen import VESSELS
 from gbmpp.protocols import NAMES, protocol
 from gbmpp.rocks import Rock
@@ -59,6 +60,7 @@ class Task:
     labels: Mapping[str, Any] = field(default_factory=dict)
     grain_seed: int | None = None  # make_specimen's grain_seed (None: drawn from the seed)
     disc_vessel: str = "box"  # make_specimen's vessel for a disc test (VESSELS)
+    grain_method: str = "voids"  # make_specimen's grain_method (METHODS)
 
     def __post_init__(self) -> None:
         if self.test not in TESTS:
@@ -66,6 +68,10 @@ class Task:
         if self.disc_vessel not in VESSELS:
             raise ValueError(
                 f"disc_vessel = {self.disc_vessel!r} is not allowed: use one of {VESSELS}"
+            )
+        if self.grain_method not in METHODS:
+            raise ValueError(
+                f"grain_method = {self.grain_method!r} is not allowed: use one of {METHODS}"
             )
 
 
@@ -151,6 +157,7 @@ def run_task(task: Task, packing_cache: str | None = None, threads: int = 1) -> 
         threads=threads,
         packing_cache=packing_cache,
         vessel=task.disc_vessel if shape.get("shape") == "disc" else "box",
+        grain_method=task.grain_method,
         **shape,
     )
     run = test.run

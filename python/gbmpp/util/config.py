@@ -109,3 +109,15 @@ def build_dataclass(cls: type, table: Mapping[str, Any], where: str) -> Any:
         raise ValueError(f"{where}: {err}") from None
     except ValueError as err:
         raise ValueError(f"{where}: {err}") from None
+
+
+def pop_choice(where: str, table: Any, key: str, allowed: tuple[str, ...]) -> str:
+    """Pop `key` from `table` (a dict; anything else is left to the caller's own check) and
+    return it, or the first of `allowed` where it is absent; a ValueError names
+    `where`.`key`, the value and `allowed` otherwise."""
+    if not isinstance(table, dict) or key not in table:
+        return allowed[0]
+    value = table.pop(key)
+    if value not in allowed:
+        raise ValueError(f"{where}.{key} = {value!r} is not allowed: one of {allowed}")
+    return value
