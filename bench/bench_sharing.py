@@ -50,6 +50,7 @@ def main() -> None:
     ap.add_argument("--height", type=float, default=0.05)
     ap.add_argument("--seed", type=int, default=11)
     ap.add_argument("--work", type=Path, default=None, help="folder for the runs (default: tmp)")
+    ap.add_argument("--shared-only", action="store_true", help="skip the fixed-count runs")
     args = ap.parse_args()
     cores = len(os.sched_getaffinity(0))
     print(header(f"cores {cores}"))
@@ -60,7 +61,8 @@ def main() -> None:
         cmd = [*GBMPP, "specimen", *geometry, "--seed", str(args.seed), "--out", str(work)]
         subprocess.run([*cmd, "--force", "--quiet"], env=env(), check=True)
     peaks = set()
-    for name, threads in (("fixed, every core", cores), ("default (shared)", None)):
+    modes = [("fixed, every core", cores), ("default (shared)", None)]
+    for name, threads in modes[1:] if args.shared_only else modes:
         ((alone, peak),) = ucs_runs(specimen, [work / "alone"], threads)
         peaks.add(peak)
         print(f"mode={name!r} copies=1 wall_s={alone:.1f} peak_MPa={peak / 1e6:.3f}")
