@@ -60,22 +60,29 @@ def between_share(sigma: np.ndarray, facet: np.ndarray) -> float:
     return float(np.sum(counts * (means - sigma.mean()) ** 2) / total)
 
 
-def stopped_at(rock: gbmpp.Rock, seed: int, fraction: float, peak: float) -> gbmpp.Specimen:
-    """The specimen of `seed` loaded until its axial stress first exceeds fraction × peak."""
-    spec = gbmpp.make_specimen(rock, width=0.025, height=0.05, seed=seed, threads=1)
+def load_until(spec: gbmpp.Specimen, stress: float) -> float:
+    """Load `spec` at the UCS defaults until the first chunk whose axial stress exceeds `stress`
+    (Pa); that chunk's stress."""
 
     class StopAt(Control):
         def poll(self, state):  # type: ignore[no-untyped-def]
-            stress = state.load.history["axial_stress"].values
-            if len(stress) and stress[-1] > fraction * peak:
+            values = state.load.history["axial_stress"].values
+            if len(values) and values[-1] > stress:
                 self.request_stop(15)  # at this chunk boundary
             super().poll(state)
 
     try:
         ucs(spec, control=StopAt())
-    except Interrupted:
-        return spec
-    raise RuntimeError(f"seed {seed}: the test ended before {fraction} of the peak")
+    except Interrupted as stop:
+        return float(stop.state.load.history["axial_stress"].values[-1])
+    raise RuntimeError(f"the test ended before {stress / 1e6} MPa")
+
+
+def stopped_at(rock: gbmpp.Rock, seed: int, fraction: float, peak: float) -> gbmpp.Specimen:
+    """The specimen of `seed` loaded until its axial stress first exceeds fraction × peak."""
+    spec = gbmpp.make_specimen(rock, width=0.025, height=0.05, seed=seed, threads=1)
+    load_until(spec, fraction * peak)
+    return spec
 
 
 def main() -> None:

@@ -21,12 +21,10 @@ import argparse
 import dataclasses
 
 import numpy as np
-from facet_tension import between_share, facet_table
+from facet_tension import between_share, facet_table, load_until
 
 import gbmpp
 from gbmpp.genesis.specimen import default_grain_seed
-from gbmpp.protocols import ucs
-from gbmpp.protocols.control import Control, Interrupted
 
 WIDTH, HEIGHT = 0.025, 0.05
 
@@ -60,19 +58,7 @@ def loaded_to(rock: gbmpp.Rock, seed: int, grain_seed: int, stress: float, grain
         grain_method=grains,
         threads=1,
     )
-
-    class StopAt(Control):
-        def poll(self, state):  # type: ignore[no-untyped-def]
-            values = state.load.history["axial_stress"].values
-            if len(values) and values[-1] > stress:
-                self.request_stop(15)
-            super().poll(state)
-
-    try:
-        ucs(spec, control=StopAt())
-    except Interrupted as stop:
-        return spec, float(stop.state.load.history["axial_stress"].values[-1])
-    raise RuntimeError(f"the test ended before {stress / 1e6} MPa")
+    return spec, load_until(spec, stress)
 
 
 def main() -> None:
@@ -91,8 +77,8 @@ def main() -> None:
             t = facet_table(spec)
             hot = int(np.sum(t["facet_mean"] > 0.5 * np.median(t["ten"])))
             print(
-                f"{name}, {args.grains} grains, seed {args.seed}, axial {axial / 1e6:.1f} MPa: cracks "
-                f"{spec.sim.crack_counts()['cracks']}, between-facet share "
+                f"{name}, {args.grains} grains, seed {args.seed}, axial {axial / 1e6:.1f} MPa: "
+                f"cracks {spec.sim.crack_counts()['cracks']}, between-facet share "
                 f"{between_share(t['sigma'], t['facet']):.2f}, tension / axial: joint max "
                 f"{t['sigma'].max() / axial:.3f}, facet max {t['facet_mean'].max() / axial:.3f}, "
                 f"facet 99 % {np.quantile(t['facet_mean'], 0.99) / axial:.3f}; facets past "

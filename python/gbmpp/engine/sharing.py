@@ -35,8 +35,6 @@ from pathlib import Path
 
 REFRESH_S = 1.0  # at most one registry read and heartbeat a second: negligible beside a step
 STALE_S = 30.0  # a heartbeat older than this no longer counts
-
-
 MAX_PID = 2**31 - 1  # pids are positive C ints: a larger "pid" is not an entry
 
 

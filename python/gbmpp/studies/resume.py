@@ -6,10 +6,10 @@ A record is two files named by the task's key: ``<key>.npz`` (the history's colu
 ``<key>.json`` (the row). Each is written to a temporary name and renamed into place, so a kill
 leaves either a whole record or none; the row is written last, so a row means its history is
 there too. The key hashes everything that decides the result (the task's rock, test, seed,
-size, protocol arguments, grain seed, name, labels, and a disc test's vessel where it is not
-the box, so the keys made before it was a choice still hold) with the gbmpp version: a changed
-case, a changed protocol argument or another gbmpp version runs again. Failed tasks are not
-kept.
+size, protocol arguments, grain seed, name, labels, and a disc test's vessel and the grain
+method where they are not the box and voids, so the keys made before each was a choice still
+hold) with the gbmpp version: a changed case, a changed protocol argument or another gbmpp
+version runs again. Failed tasks are not kept.
 """
 
 from __future__ import annotations

@@ -65,14 +65,12 @@ class Task:
     def __post_init__(self) -> None:
         if self.test not in TESTS:
             raise ValueError(f"test = {self.test!r} is not allowed: use one of {TESTS}")
-        if self.disc_vessel not in VESSELS:
-            raise ValueError(
-                f"disc_vessel = {self.disc_vessel!r} is not allowed: use one of {VESSELS}"
-            )
-        if self.grain_method not in METHODS:
-            raise ValueError(
-                f"grain_method = {self.grain_method!r} is not allowed: use one of {METHODS}"
-            )
+        for name, value, allowed in (
+            ("disc_vessel", self.disc_vessel, VESSELS),
+            ("grain_method", self.grain_method, METHODS),
+        ):
+            if value not in allowed:
+                raise ValueError(f"{name} = {value!r} is not allowed: use one of {allowed}")
 
 
 def _number(value: Any, otherwise: float) -> float:
