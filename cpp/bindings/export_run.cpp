@@ -74,6 +74,8 @@ void export_run(SimulationClass& c) {
   c.def_property_readonly("user_timestep", [](const Simulation& s) { return s.model.timestep; });
   c.def("stability_limit", &Simulation::stability_limit);
   c.def("run", &Simulation::run, py::arg("n_steps"), py::call_guard<py::gil_scoped_release>());
+  c.def("minimize", &Simulation::minimize, py::arg("force_ratio_tol"), py::arg("max_steps"),
+        py::arg("check_every"), py::call_guard<py::gil_scoped_release>());
   c.def("refresh", &Simulation::refresh);
   c.def("sort_spatially", &Simulation::sort_spatially);
   c.def("invalidate_forces", &Simulation::invalidate_forces);

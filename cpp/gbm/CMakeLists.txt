@@ -5,6 +5,7 @@ add_library(gbm_core STATIC
   contacts/neighbor_list.cpp
   integrate/timestep.cpp
   integrate/verlet.cpp
+  integrate/fire.cpp
   forces/linear_contacts.cpp
   forces/parallel_bonds.cpp
   forces/smooth_joints.cpp

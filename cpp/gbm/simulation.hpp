@@ -103,6 +103,12 @@ class Simulation {
   /// depends on the positions only: deterministic for any thread count.
   void sort_spatially();
 
+  /// Minimise towards a static equilibrium with FIRE (gbm/integrate/fire.hpp) at the current
+  /// timestep, local damping off while it runs (restored afterwards): steps until
+  /// force_ratio() < force_ratio_tol at a check (every check_every steps) or max_steps.
+  /// Returns the steps taken. The FIRE state starts afresh at each call.
+  std::int64_t minimize(Real force_ratio_tol, std::int64_t max_steps, std::int64_t check_every);
+
   /// Make the lists and forces current without stepping (for inspection).
   void refresh();
 
@@ -130,6 +136,8 @@ class Simulation {
  private:
   // the phases of a step (simulation_run.cpp)
   void prepare();
+  bool start_stepping();  // prepare and check the timestep; true when a wall has a servo
+  void step_once(bool servos, Real dt);  // one step of dt ≤ the engine's timestep
   void rebuild();
   void compute_forces(Real dt);
   bool needs_rebuild() const;

@@ -8,6 +8,7 @@
 
 #include "gbm/core/errors.hpp"
 #include "gbm/forces/forces.hpp"
+#include "gbm/integrate/fire.hpp"
 #include "gbm/integrate/verlet.hpp"
 #include "gbm/lists/rebuild.hpp"
 #include "gbm/simulation.hpp"
@@ -24,29 +25,62 @@ constexpr Real kHardTimestepRatio = 1.0;
 
 void Simulation::run(std::int64_t n_steps) {
   if (n_steps < 0) fail_input("n_steps = ", n_steps, " is not allowed: it must be >= 0");
+  const bool servos = start_stepping();
+  for (std::int64_t s = 0; s < n_steps; ++s) step_once(servos, state.clock.dt);
+}
+
+std::int64_t Simulation::minimize(Real force_ratio_tol, std::int64_t max_steps,
+                                  std::int64_t check_every) {
+  if (!(force_ratio_tol > 0.0) || !std::isfinite(force_ratio_tol))
+    fail_input("force_ratio_tol = ", force_ratio_tol,
+               " is not allowed: it must be a finite number > 0");
+  if (max_steps < 0) fail_input("max_steps = ", max_steps, " is not allowed: it must be >= 0");
+  if (check_every < 1)
+    fail_input("check_every = ", check_every, " is not allowed: it must be >= 1");
+  const bool servos = start_stepping();
+  // FIRE replaces local damping for the minimisation (both would remove the same energy twice);
+  // the damping comes back however the loop ends
+  struct RestoreDamping {
+    Model& m;
+    Real alpha;
+    ~RestoreDamping() { m.damping = alpha; }
+  } restore{model, model.damping};
+  model.damping = 0.0;
+  FireControl fire;
+  std::int64_t done = 0;
+  while (done < max_steps) {
+    step_once(servos, fire.dt_factor * state.clock.dt);
+    fire_update(state.particles, work_, fire, threads_);
+    ++done;
+    if (done % check_every == 0 && force_ratio() < force_ratio_tol) break;
+  }
+  return done;
+}
+
+bool Simulation::start_stepping() {
   if (state.particles.size() == 0) fail_input("the simulation has no particles: add discs first");
   prepare();
-  Clock& clock = state.clock;
+  const Clock& clock = state.clock;
   if (!(clock.dt > 0.0) || !std::isfinite(clock.dt))
     throw SimulationError(concat("the timestep is ", clock.dt,
                                  " s: the masses or stiffnesses are out of the range double "
                                  "precision resolves (check thickness, density and radii)"));
-  const bool servos =
-      std::any_of(state.walls.begin(), state.walls.end(), [](const Wall& w) { return w.servo; });
-  for (std::int64_t s = 0; s < n_steps; ++s) {
-    if (servos) update_servos(state.walls, clock.dt);  // wall forces of time t, before they move
-    integrate(model, state, work_, clock.dt, threads_);
-    ++clock.step;
-    clock.time += clock.dt;
-    const Real dt_used = clock.dt;
-    if (needs_rebuild()) {
-      rebuild();
-      if (!(clock.dt > 0.0) || !std::isfinite(clock.dt))
-        throw SimulationError(concat("the timestep became ", clock.dt, " s at step ", clock.step,
-                                     ": the stiffness bound over/underflowed"));
-    }
-    compute_forces(dt_used);
+  return std::any_of(state.walls.begin(), state.walls.end(), [](const Wall& w) { return w.servo; });
+}
+
+void Simulation::step_once(bool servos, Real dt) {
+  Clock& clock = state.clock;
+  if (servos) update_servos(state.walls, dt);  // wall forces of time t, before they move
+  integrate(model, state, work_, dt, threads_);
+  ++clock.step;
+  clock.time += dt;
+  if (needs_rebuild()) {
+    rebuild();
+    if (!(clock.dt > 0.0) || !std::isfinite(clock.dt))
+      throw SimulationError(concat("the timestep became ", clock.dt, " s at step ", clock.step,
+                                   ": the stiffness bound over/underflowed"));
   }
+  compute_forces(dt);  // the step's own dt (a rebuild may have set the next one)
 }
 
 bool Simulation::needs_rebuild() const {

@@ -23,7 +23,8 @@ EMOD = 62e9
 SOFT = 0.004  # the fraction measured in docs/theory.md
 
 
-def pack(stiffness=SOFT, threads=None, seed=1):
+def pack(stiffness=SOFT, threads=None, seed=1, **kw):
+    """The ~700-disc box at `stiffness`; keyword arguments go to pack_box."""
     radii = uniform_radii(W * H, 0.16, R_MIN, R_MAX, np.random.default_rng(seed))
     return pack_box(
         W,
@@ -36,6 +37,7 @@ def pack(stiffness=SOFT, threads=None, seed=1):
         isotropic_stress=SIGMA0,
         packing_stiffness=stiffness,
         threads=threads,
+        **kw,
     )
 
 

@@ -17,7 +17,7 @@ from gbmpp._core import SimulationError, has_openmp, source_commit
 from gbmpp.engine.convert import ArrayLike, as_column, as_vec2, real
 from gbmpp.engine.linking import LinkTables
 from gbmpp.engine.sharing import PROCESS_SHARE
-from gbmpp.util.validate import float_array, integer, tag_array
+from gbmpp.util.validate import finite_positive, float_array, integer, tag_array
 
 __all__ = [
     "MAX_STEPS",
@@ -290,10 +290,26 @@ class Simulation(LinkTables):
         second, the process's heartbeat in the core-sharing registry, and a shared simulation's
         new thread count."""
         n = integer("n_steps", n_steps, 0, MAX_STEPS)
+        self._take_share()
+        self._core.run(n)
+
+    def _take_share(self) -> None:
+        """The heartbeat, and a shared simulation's new thread count (gbmpp.engine.sharing)."""
         threads = PROCESS_SHARE.refresh(self._core.num_threads, self._sharing)
         if threads != self._core.num_threads:
             self._core.num_threads = threads
-        self._core.run(n)
+
+    def minimize(self, force_ratio_tol: float, max_steps: int, check_every: int = 250) -> int:
+        """Step towards a static equilibrium with FIRE (Bitzek et al. 2006) at the current
+        timestep, local damping off meanwhile: until force_ratio() < force_ratio_tol at a check
+        (every ``check_every`` steps) or ``max_steps``. Returns the steps taken. For packings at
+        fixed radii, where local damping creeps (docs/theory.md, "Fine packing"). The sharing
+        registry is read first, as for run."""
+        tol = finite_positive("force_ratio_tol", force_ratio_tol)
+        n = integer("max_steps", max_steps, 0, MAX_STEPS)
+        every = integer("check_every", check_every, 1, MAX_STEPS)
+        self._take_share()
+        return int(self._core.minimize(tol, n, every))
 
     @property
     def step(self) -> int:

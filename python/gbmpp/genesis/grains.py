@@ -222,7 +222,7 @@ def build_grains(
     rng = np.random.default_rng(seed)
     radii, minerals = grain_disc_radii(rock, width * height, rng)
     # only the grain packing's geometry is used: a loose stress band is enough
-    inputs = rock_packing_inputs(rock, rng) | {"stress_tolerance": 0.3}
+    inputs: dict[str, Any] = rock_packing_inputs(rock, rng) | {"stress_tolerance": 0.3}
     packing = cached_pack_box(
         packing_cache,
         width,

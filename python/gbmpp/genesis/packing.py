@@ -18,6 +18,7 @@ from tqdm import tqdm
 from gbmpp.engine import MAX_THREADS, Simulation
 from gbmpp.genesis.floaters import fix_floaters
 from gbmpp.genesis.overlaps import stiffen
+from gbmpp.genesis.stress_fire import reduce_to_stress
 from gbmpp.genesis.vessel import Vessel
 from gbmpp.rocks.model import check_packing_stiffness
 from gbmpp.util.validate import finite_positive, integer
@@ -30,6 +31,9 @@ STRESS_RELAX_STEPS = 16 * CHUNK
 EXPANSION_STAGE_STEPS = 4 * CHUNK  # steps per radius-expansion stage (six stages)
 MIN_CONTACTS = 3  # a disc with fewer is a floater (PFC convention)
 STRESS_REDUCTIONS = 60  # radius reductions at most to bring the stress into its band
+# the stress stage's relaxation: local damping (PFC's, every rock's) or FIRE with a secant
+# controller (gbmpp.genesis.stress_fire; an experiment, not faster in general: bench/RESULTS.md)
+PACKING_RELAXATIONS = ("damped", "fire")
 
 
 def check_threads(threads: object) -> None:
@@ -135,6 +139,13 @@ class _Relaxer:
             if done >= min_steps and self.sim.force_ratio() < tol:
                 return
 
+    def minimize(self, tol: float, max_steps: int) -> int:
+        """FIRE to the force ratio `tol` (checked every CHUNK steps) or `max_steps`."""
+        done = self.sim.minimize(tol, max_steps, CHUNK)
+        self.steps += done
+        self.bar.update(done)
+        return done
+
 
 def pack_box(width: float, height: float, radii: np.ndarray, **kw: Any) -> Packing:
     """Pack discs of the given radii in a width × height box (PFC's material vessel) at
@@ -160,6 +171,7 @@ def pack_vessel(
     thickness: float = 1.0,
     stress_tolerance: float = 0.03,
     packing_stiffness: float = 1.0,
+    packing_relaxation: str = "damped",
     threads: int | None = None,
     progress: bool = False,
     label: str = "packing",
@@ -171,6 +183,9 @@ def pack_vessel(
     packing_stiffness: the contacts' stiffness while packing, as a fraction of emod's; below 1
     the packing's overlaps are then scaled to emod's contacts at the same forces (the stress
     stays; docs/theory.md, "Fine packing").
+    packing_relaxation: how the stress stage relaxes each state: "damped" (local damping, PFC's,
+    what every specimen uses) or "fire" (FIRE minimisation and a secant radius controller,
+    gbmpp.genesis.stress_fire; bench/bench_fire_packing.py measures it).
     The vessel keeps its size; the stress is set by the radii. Deterministic for a seed,
     whatever the thread count (default: the cores other gbmpp runs leave free,
     gbmpp.engine.sharing).
@@ -179,6 +194,11 @@ def pack_vessel(
     finite_positive("emod", emod)  # before the stiffness bound divides by it
     finite_positive("isotropic_stress", isotropic_stress)
     check_packing_stiffness(packing_stiffness, emod, isotropic_stress)
+    if packing_relaxation not in PACKING_RELAXATIONS:
+        raise ValueError(
+            f"packing_relaxation = {packing_relaxation!r} is not allowed: it must be one of "
+            + ", ".join(repr(v) for v in PACKING_RELAXATIONS)
+        )
     rng = np.random.default_rng(seed)
     r = np.asarray(radii, dtype=float).copy()
     n = len(r)
@@ -213,22 +233,36 @@ def pack_vessel(
     #    (σ ≈ 2E*·Δk in 2D at coordination ≈ 4). Near jamming the packing is soft and creeps,
     #    so σ0 is approached from above through relaxed states; a wall servo from the start
     #    took 100,000 steps without settling on 10,000 discs.
-    if packing_stiffness == 1.0:  # soft contacts end the expansion near σ0: no need
-        relax(1e-4, 40 * CHUNK)
-    grow = 0.5 * isotropic_stress / (2.0 * emod)
-    for _ in range(STRESS_REDUCTIONS):
-        sigma = float(np.mean(_wall_stress(sim, vessel)))
-        if abs(sigma / isotropic_stress - 1) < stress_tolerance:
-            break
-        if sigma > isotropic_stress:
-            step = -0.9 * (sigma - max(isotropic_stress, 0.1 * sigma)) / (2.0 * emod)
-            grow = max(0.5 * isotropic_stress / (2.0 * emod), 0.25 * abs(step))
-        else:  # undershoot (it unjammed): grow back, doubling until it jams again
-            step = grow
-            grow *= 2.0
-        r *= 1.0 + step
-        sim.set_radii(r)
-        relax(min(1e-2, stress_tolerance / 30), STRESS_RELAX_STEPS)  # 1e-3 for the default 3 %
+    target = min(1e-2, stress_tolerance / 30)  # force ratio 1e-3 for the default 3 %
+    if packing_relaxation == "fire":
+        r = reduce_to_stress(
+            sim,
+            r,
+            lambda: float(np.mean(_wall_stress(sim, vessel))),
+            relax.minimize,
+            isotropic_stress=isotropic_stress,
+            emod=emod,
+            stress_tolerance=stress_tolerance,
+            force_ratio_tol=target,
+            max_changes=STRESS_REDUCTIONS,
+        )
+    else:
+        if packing_stiffness == 1.0:  # soft contacts end the expansion near σ0: no need
+            relax(1e-4, 40 * CHUNK)
+        grow = 0.5 * isotropic_stress / (2.0 * emod)
+        for _ in range(STRESS_REDUCTIONS):
+            sigma = float(np.mean(_wall_stress(sim, vessel)))
+            if abs(sigma / isotropic_stress - 1) < stress_tolerance:
+                break
+            if sigma > isotropic_stress:
+                step = -0.9 * (sigma - max(isotropic_stress, 0.1 * sigma)) / (2.0 * emod)
+                grow = max(0.5 * isotropic_stress / (2.0 * emod), 0.25 * abs(step))
+            else:  # undershoot (it unjammed): grow back, doubling until it jams again
+                step = grow
+                grow *= 2.0
+            r *= 1.0 + step
+            sim.set_radii(r)
+            relax(target, STRESS_RELAX_STEPS)
     stages["stress"] = relax.steps - sum(stages.values())
     sigma = float(np.mean(_wall_stress(sim, vessel)))
     if abs(sigma / isotropic_stress - 1) >= stress_tolerance:  # the reductions did not settle it
