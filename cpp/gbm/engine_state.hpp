@@ -81,9 +81,10 @@ struct Workspace {
   std::vector<std::pair<std::uint64_t, Real>> history;  ///< (key, fs) of loaded contacts
   std::vector<std::uint8_t> keep;                       ///< compaction mask of a link table
   ChunkSums sum_a, sum_b, sum_c, sum_d;                 ///< contact and integration sums
-  ChunkSums bond_strain, bond_lost;                     ///< bond loop sums
-  ChunkSums joint_strain, joint_slip, joint_lost;       ///< joint loop sums
-  ChunkSums flat_strain, flat_slip, flat_lost;          ///< flat-joint loop sums
+  ChunkSums fire_sums;  ///< FIRE's five sums per chunk (gbm/integrate/fire.cpp), chunk-major
+  ChunkSums bond_strain, bond_lost;                ///< bond loop sums
+  ChunkSums joint_strain, joint_slip, joint_lost;  ///< joint loop sums
+  ChunkSums flat_strain, flat_slip, flat_lost;     ///< flat-joint loop sums
 };
 
 }  // namespace gbm

@@ -106,7 +106,8 @@ class Simulation {
   /// Minimise towards a static equilibrium with FIRE (gbm/integrate/fire.hpp) at the current
   /// timestep, local damping off while it runs (restored afterwards): steps until
   /// force_ratio() < force_ratio_tol at a check (every check_every steps) or max_steps.
-  /// Returns the steps taken. The FIRE state starts afresh at each call.
+  /// Returns the steps taken. The FIRE state starts afresh at each call. FIRE's removal of
+  /// kinetic energy is not in energy() (gbm/integrate/fire.hpp).
   std::int64_t minimize(Real force_ratio_tol, std::int64_t max_steps, std::int64_t check_every);
 
   /// Make the lists and forces current without stepping (for inspection).

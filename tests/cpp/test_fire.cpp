@@ -80,6 +80,8 @@ TEST(Fire, SameResultForAnyThreadCount) {
     ASSERT_EQ(one.state.particles.pos(k, 0), two.state.particles.pos(k, 0));
     ASSERT_EQ(one.state.particles.pos(k, 1), two.state.particles.pos(k, 1));
     ASSERT_EQ(one.state.particles.vel(k, 0), two.state.particles.vel(k, 0));
+    ASSERT_EQ(one.state.particles.vel(k, 1), two.state.particles.vel(k, 1));
+    ASSERT_EQ(one.state.particles.spin[k], two.state.particles.spin[k]);
   }
 }
 

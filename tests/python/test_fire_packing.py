@@ -73,9 +73,7 @@ def test_the_secant_lands_on_the_target_the_step_after_it_measures_the_slope(k_r
     fake = LinearPacking(k, 1.0, np.full(4, 1e-3))
     fake.scale = 1.0 + 5 * SIGMA0 / k
     r = fake.r0 * fake.scale
-    fake.r0 = np.full(4, 1e-3)
     out = control(fake, r, emod)
-    assert fake.stress() == pytest.approx(SIGMA0, rel=0.03)
     assert fake.changes == (1 if k_ratio == K_START else 2)
     assert fake.stress() == pytest.approx(SIGMA0, rel=1e-3)
     np.testing.assert_allclose(out / fake.r0, fake.scale, rtol=1e-12)
@@ -101,11 +99,13 @@ def test_a_fire_packing_meets_the_genesis_targets(fire):
     assert 3.5 <= fire.mean_contacts <= 4.5
 
 
-def test_a_fire_packing_is_deterministic_for_any_thread_count(fire):
-    again = pack(threads=1)
-    np.testing.assert_array_equal(again.positions, fire.positions)
-    np.testing.assert_array_equal(again.radii, fire.radii)
-    assert again.steps == fire.steps
+def test_a_fire_packing_is_the_same_on_one_and_two_threads():
+    # ~700 discs are one chunk of FIRE's sums (1,024 rows), so this checks the procedure's
+    # own choices; tests/cpp/test_fire.cpp checks the sums on 1,600 discs (two chunks)
+    one, two = pack(threads=1), pack(threads=2)
+    np.testing.assert_array_equal(one.positions, two.positions)
+    np.testing.assert_array_equal(one.radii, two.radii)
+    assert one.steps == two.steps
 
 
 def test_minimize_relaxes_and_restores_the_damping():

@@ -107,7 +107,8 @@ CPP_SOURCES = sorted((ROOT / "cpp").rglob("*.[ch]pp"))
 
 def test_the_cpp_function_finder_sees_the_step():
     found = dict(_cpp_functions((ROOT / "cpp/gbm/simulation_run.cpp").read_text()))
-    assert 10 < found["void Simulation::run(std::int64_t n_steps) {"] <= MAX_CPP_FUNCTION_LINES
+    lines = found["void Simulation::step_once(bool servos, Real dt) {"]
+    assert 10 < lines <= MAX_CPP_FUNCTION_LINES
 
 
 @pytest.mark.parametrize("path", CPP_SOURCES, ids=_name)

@@ -302,9 +302,10 @@ class Simulation(LinkTables):
     def minimize(self, force_ratio_tol: float, max_steps: int, check_every: int = 250) -> int:
         """Step towards a static equilibrium with FIRE (Bitzek et al. 2006) at the current
         timestep, local damping off meanwhile: until force_ratio() < force_ratio_tol at a check
-        (every ``check_every`` steps) or ``max_steps``. Returns the steps taken. For packings at
-        fixed radii, where local damping creeps (docs/theory.md, "Fine packing"). The sharing
-        registry is read first, as for run."""
+        (every ``check_every`` steps) or ``max_steps``. Returns the steps taken. Whether it
+        needs fewer steps than damping depends on the scene (docs/theory.md, "Fine packing").
+        FIRE's energy removal is not booked in energy(). The sharing registry is read first,
+        as for run."""
         tol = finite_positive("force_ratio_tol", force_ratio_tol)
         n = integer("max_steps", max_steps, 0, MAX_STEPS)
         every = integer("check_every", check_every, 1, MAX_STEPS)

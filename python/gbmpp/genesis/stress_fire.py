@@ -62,6 +62,8 @@ def reduce_to_stress(
         jammed = sigma > JAMMED * isotropic_stress
         if jammed:  # to σ0, or a decade down from far above it
             change = -(sigma - max(isotropic_stress, 0.1 * sigma)) / k
+            # an unjamming after this change regrows from a quarter of it, as the damped stage
+            grow = max(0.5 * isotropic_stress / two_e, 0.25 * abs(change))
         else:
             change = grow
             grow *= 2.0
@@ -69,7 +71,9 @@ def reduce_to_stress(
         sim.set_radii(r)
         relax()
         after = stress()
-        if jammed and after > JAMMED * isotropic_stress and (after - sigma) * change > 0:
+        relaxed = sim.force_ratio() < force_ratio_tol  # an unrelaxed state's stress still creeps
+        rising = (after - sigma) * change > 0  # the stress moved with the radii
+        if relaxed and jammed and rising and after > JAMMED * isotropic_stress:
             k = float(np.clip((after - sigma) / change, K_BOUNDS[0] * two_e, K_BOUNDS[1] * two_e))
         sigma = after
     return r
