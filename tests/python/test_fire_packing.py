@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from test_soft_packing import SIGMA0
+from test_soft_packing import SIGMA0, assert_genesis_targets
 from test_soft_packing import pack as soft_pack
 
 from gbmpp.engine import Simulation
@@ -92,11 +92,7 @@ def test_an_unjammed_packing_grows_back_until_it_jams():
 
 def test_a_fire_packing_meets_the_genesis_targets(fire):
     # the same targets as the damped soft packing's (test_soft_packing.py)
-    assert abs(fire.porosity - 0.16) < 0.01
-    sx, sy = fire.stress
-    assert 0.5 * (sx + sy) == pytest.approx(SIGMA0, rel=0.05)
-    assert fire.n_floaters <= 0.01 * len(fire.radii)
-    assert 3.5 <= fire.mean_contacts <= 4.5
+    assert_genesis_targets(fire)
 
 
 def test_a_fire_packing_is_the_same_on_one_and_two_threads():

@@ -86,13 +86,18 @@ def test_the_map_scales_every_overlap_and_keeps_every_near_gap():
     assert mapped.largest_change < 2 * np.max(before)
 
 
+def assert_genesis_targets(packing):
+    """The fine packing's genesis targets: porosity, mean wall stress, floaters, contacts."""
+    assert abs(packing.porosity - 0.16) < 0.01
+    sx, sy = packing.stress
+    assert 0.5 * (sx + sy) == pytest.approx(SIGMA0, rel=0.05)
+    assert packing.n_floaters <= 0.01 * len(packing.radii)
+    assert 3.5 <= packing.mean_contacts <= 4.5
+
+
 def test_a_soft_packing_meets_the_genesis_targets_at_the_contacts_stiffness(soft):
     # the stress is measured on the engine after the contacts got their own stiffness back
-    assert abs(soft.porosity - 0.16) < 0.01
-    sx, sy = soft.stress
-    assert 0.5 * (sx + sy) == pytest.approx(SIGMA0, rel=0.05)
-    assert soft.n_floaters <= 0.01 * len(soft.radii)
-    assert 3.5 <= soft.mean_contacts <= 4.5
+    assert_genesis_targets(soft)
     # the overlaps are the stiff contacts' again: ~σ0·r/E* (1.6e-6 r), none near the soft
     # packing's σ0·r/(q·E*) = 4e-4 r
     x, r = soft.positions, soft.radii
