@@ -6,7 +6,7 @@ which a rate ladder's differences cannot be read. Plan and criterion: bench/RESU
 "Chaos floor".
 
     python bench/bench_chaos.py [--seeds 201 202] [--rate 2] [--k 4] [--workers 2]
-        [--cache /tmp/recal/packings] [--out chaos.csv]
+        [--density-scaling] [--cache /tmp/recal/packings] [--out chaos.csv]
 """
 
 from __future__ import annotations
@@ -22,6 +22,7 @@ COLUMNS = (
     "seed",
     "k",
     "strain_rate",
+    "density_scaling",
     "steps",
     "wall_time_s",
     "peak_stress_pa",
@@ -50,6 +51,9 @@ def main() -> None:
         "--from-k", type=int, default=0, help="smallest k (1: k = 0 is a row already measured)"
     )
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument(
+        "--density-scaling", action="store_true", help="the UCS with density scaling (theory.md)"
+    )
     ap.add_argument("--cache", default="bench/.cache/packings")
     ap.add_argument("--out", default="chaos.csv")
     args = ap.parse_args()
@@ -63,8 +67,15 @@ def main() -> None:
             test="ucs",
             seed=seed,
             size={"width": 0.05, "height": 0.10},
-            params={"strain_rate": args.rate * (1 + k * 1e-9)},
-            labels={"k": k, "strain_rate": args.rate * (1 + k * 1e-9)},
+            params={
+                "strain_rate": args.rate * (1 + k * 1e-9),
+                **({"density_scaling": True} if args.density_scaling else {}),
+            },
+            labels={
+                "k": k,
+                "strain_rate": args.rate * (1 + k * 1e-9),
+                "density_scaling": args.density_scaling,
+            },
         )
         for seed in args.seeds
         for k in range(args.from_k, args.k + 1)

@@ -1,4 +1,6 @@
 // The simulation's parameters, its clock and its run; the energy bookkeeping.
+#include <algorithm>
+
 #include "bind_util.hpp"
 
 namespace gbm_py {
@@ -73,6 +75,13 @@ void export_run(SimulationClass& c) {
   c.def("timestep", &Simulation::timestep);
   c.def_property_readonly("user_timestep", [](const Simulation& s) { return s.model.timestep; });
   c.def("stability_limit", &Simulation::stability_limit);
+  c.def("unit_mass_stiffness", [](Simulation& s) {
+    const std::vector<double> rows = s.unit_mass_stiffness();
+    const py::ssize_t n = static_cast<py::ssize_t>(rows.size() / 3);
+    py::array_t<double> out({n, static_cast<py::ssize_t>(3)});
+    std::copy(rows.begin(), rows.end(), out.mutable_data());
+    return out;
+  });
   c.def("run", &Simulation::run, py::arg("n_steps"), py::call_guard<py::gil_scoped_release>());
   c.def("minimize", &Simulation::minimize, py::arg("force_ratio_tol"), py::arg("max_steps"),
         py::arg("check_every"), py::call_guard<py::gil_scoped_release>());

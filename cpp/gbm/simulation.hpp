@@ -33,6 +33,10 @@ class Simulation {
   Real timestep();
   /// Current stability limit 2/ω_max bound (s); +∞ when nothing is in contact range.
   Real stability_limit();
+  /// (3N) the Gershgorin rows of the current springs as if every disc had unit mass (N/m; DOFs x,
+  /// y, θ per particle, θ weighed in radii, 0 for a fixed DOF): disc k alone would be stable
+  /// below 2√(m_k / max of its rows). Density scaling reads it (gbmpp.engine.density_scaling).
+  std::vector<Real> unit_mass_stiffness();
 
   void set_num_threads(int n);
   int num_threads() const { return threads_; }

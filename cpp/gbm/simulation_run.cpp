@@ -212,6 +212,14 @@ Real Simulation::stability_limit() {
   return state.clock.dt_limit;
 }
 
+std::vector<Real> Simulation::unit_mass_stiffness() {
+  prepare();
+  StiffnessBound bound;  // its own rows: the engine's bound of the last build stays as it was
+  bound.reset_unit_masses(state.particles);
+  add_springs(model, state, bound);
+  return bound.rows();
+}
+
 Real Simulation::timestep() {
   prepare();
   return state.clock.dt;

@@ -95,3 +95,42 @@ TEST(Timestep, NonFiniteStateStopsTheRunNamingTheParticle) {
     EXPECT_NE(msg.find("step"), std::string::npos) << msg;
   }
 }
+
+TEST(Timestep, UnitMassRowsOfTwoDiscsOnAnAxis) {
+  // unit masses, inertia R²/2: the normal spring's b = (1, 0, 0, 1, 0, 0), so row x = kn·1·2; the
+  // shear spring's b̃ = (0, 1, √2, 0, 1, √2) (lever arm R over √(R²/2)), ‖b̃‖₁ = 2 + 2√2
+  Simulation sim;
+  const Real kn = 1e6, ks = 4e5;
+  sim.set_linear(test::linear(kn, ks, 0.5));
+  Vec2Array p(2, 2);
+  p << 0.0, 0.0, 1.99e-3, 0.0;
+  sim.add_discs(p, RealArray::Constant(2, 1e-3), RealArray::Constant(2, 2500.0));
+  const std::vector<Real> rows = sim.unit_mass_stiffness();
+  ASSERT_EQ(rows.size(), 6u);
+  const Real norm1 = 2.0 + 2.0 * std::sqrt(2.0);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NEAR(rows[3 * k + 0], 2.0 * kn, 1e-9 * kn);
+    EXPECT_NEAR(rows[3 * k + 1], ks * norm1, 1e-9 * kn);
+    EXPECT_NEAR(rows[3 * k + 2], ks * std::sqrt(2.0) * norm1, 1e-9 * kn);
+  }
+  // equal discs: the engine's rows are the unit-mass rows over m, so its bound follows from them
+  const Real m = sim.state.particles.mass[0];
+  const Real expected = 2.0 / std::sqrt(rows[2] / m);
+  EXPECT_NEAR(sim.stability_limit(), expected, 1e-12 * expected);
+}
+
+TEST(Timestep, UnitMassRowsLeaveFixedDofsOutAndTheEngineBoundAlone) {
+  Simulation sim;
+  sim.set_linear(test::linear(1e6, 4e5, 0.5));
+  test::grid_packing(sim, 6, 6, 1.95, 0.95, 1.05, 0.02, 4);
+  const Real before = sim.stability_limit();
+  sim.set_fixity({0}, 7);
+  const Real fixed = sim.stability_limit();
+  const std::vector<Real> rows = sim.unit_mass_stiffness();
+  EXPECT_EQ(rows[0], 0.0);
+  EXPECT_EQ(rows[1], 0.0);
+  EXPECT_EQ(rows[2], 0.0);
+  EXPECT_GT(rows[3 * 7], 0.0);
+  EXPECT_EQ(sim.stability_limit(), fixed);  // reading the rows does not touch the engine's bound
+  EXPECT_GE(fixed, before);                 // a fixed DOF only removes terms
+}

@@ -18,6 +18,18 @@ void StiffnessBound::reset(const ParticleState& p) {
   }
 }
 
+void StiffnessBound::reset_unit_masses(const ParticleState& p) {
+  reset(p);
+  const Index n = p.size();
+  for (Index k = 0; k < n; ++k) {
+    // a unit-mass disc's 1/√I = √2/R: the rotation's lever arms are weighed in radii, so every
+    // row is in N/m and the rows of discs of any size compare
+    if (inv_sqrt_[3 * k + 0] > 0.0) inv_sqrt_[3 * k + 0] = 1.0;
+    if (inv_sqrt_[3 * k + 1] > 0.0) inv_sqrt_[3 * k + 1] = 1.0;
+    if (inv_sqrt_[3 * k + 2] > 0.0) inv_sqrt_[3 * k + 2] = std::sqrt(2.0) / p.radius[k];
+  }
+}
+
 namespace {
 // Add k·|b̃_r|·‖b̃‖₁ to the rows of the DOFs in `dof` (b̃ = scaled displacement vector).
 template <int D>

@@ -18,6 +18,9 @@ class StiffnessBound {
  public:
   /// Start over for the current particles (fixed DOFs are prescribed and excluded).
   void reset(const ParticleState& p);
+  /// Start over as if every disc had unit mass and the inertia of a unit-mass disc of its radius
+  /// (I = R²/2 kg·m²): each row is then its DOF's stiffness in N/m, what density scaling reads.
+  void reset_unit_masses(const ParticleState& p);
 
   /// A disc–disc spring set: normal kn, shear ks (N/m), rotational kr (N·m/rad, bonds only), along
   /// unit normal n from i to j, with shear moment arms ai, aj (m).
@@ -32,6 +35,10 @@ class StiffnessBound {
 
   /// 2/√(max row sum) (s); +∞ when no spring was added.
   Real limit() const;
+
+  /// (3N) the row sums, DOFs (x, y, θ) of each particle in turn: s⁻², or N/m after
+  /// reset_unit_masses.
+  const std::vector<Real>& rows() const { return row_; }
 
  private:
   const ParticleState* p_ = nullptr;

@@ -99,13 +99,12 @@ void build_wall_contacts(const Model& model, State& state, const Workspace& work
   }
 }
 
-/// The stability limit over every spring that can act before the next rebuild (Gershgorin).
-Real stability_bound(const Model& model, const State& state, Workspace& work) {
+}  // namespace
+
+void add_springs(const Model& model, const State& state, StiffnessBound& bound) {
   const ParticleState& P = state.particles;
   const ContactTable& C = state.contacts;
   const WallContactTable& W = state.wall_contacts;
-  StiffnessBound& bound = work.bound;
-  bound.reset(P);
   for (Index c = 0; c < C.size(); ++c) {
     const Index a = C.i[c], b = C.j[c];
     const CentreLine line = centre_line(P, a, b);
@@ -146,7 +145,15 @@ Real stability_bound(const Model& model, const State& state, Workspace& work) {
     bound.add_pair(a, c, line.n, p.kn * area, p.ks * area, p.kn * area * len * len / 12.0,
                    P.radius[a], P.radius[c]);
   }
-  return bound.limit();
+}
+
+namespace {
+
+/// The stability limit over every spring that can act before the next rebuild (Gershgorin).
+Real stability_bound(const Model& model, const State& state, Workspace& work) {
+  work.bound.reset(state.particles);
+  add_springs(model, state, work.bound);
+  return work.bound.limit();
 }
 
 }  // namespace

@@ -14,6 +14,10 @@ namespace gbm {
 /// skin `skin` (m); returns the new stability limit (s; +∞ with no spring in range).
 Real rebuild_lists(const Model& model, State& state, Workspace& work, Real skin);
 
+/// Add every spring that can act before the next rebuild (contacts, wall contacts, bonds, joints,
+/// flat joints, as the current tables hold them) to `bound`, after its reset.
+void add_springs(const Model& model, const State& state, StiffnessBound& bound);
+
 /// CSR adjacency of a pair table in ascending pair order (a fixed summation order for the
 /// gather): start (N + 1) offsets, adj (2P) entries 2p + side (side 0: first row, 1: second);
 /// `cursor` is scratch.

@@ -68,6 +68,12 @@ def build_parser() -> argparse.ArgumentParser:
         default=DEFAULT_DAMPING,
         help=f"local damping while loading, in [0, 1) (default {DEFAULT_DAMPING:g})",
     )
+    p.add_argument(
+        "--density-scaling",
+        action="store_true",
+        help="give every disc the density that equalises its stability limit, the specimen's "
+        "mass kept: fewer steps, changed inertia (docs/theory.md, 'Density scaling')",
+    )
     p = sub.add_parser("brazilian", help="Brazilian test of a disc specimen")
     add_specimen_args(p, "disc")
     p.add_argument("--strain-rate", type=positive, default=0.5, help="axial strain rate, 1/s")
@@ -246,7 +252,11 @@ def _test_or_specimen(args: argparse.Namespace) -> int:
         "snapshots": args.vtk_strains,
     }
     if args.command == "ucs":
-        kw |= {"safety": args.safety, "damping": args.damping}
+        kw |= {
+            "safety": args.safety,
+            "damping": args.damping,
+            "density_scaling": args.density_scaling,
+        }
     if args.command == "biaxial":
         kw |= {"confinement": args.confinement}
     run = protocol(args.command).run

@@ -267,6 +267,13 @@ class Simulation(LinkTables):
         """Lower bound of the critical timestep of the current contacts [s] (Gershgorin)."""
         return self._core.stability_limit()
 
+    def unit_mass_stiffness(self) -> np.ndarray:
+        """(N, 3) N/m: the Gershgorin rows of the current springs (DOFs x, y, θ) as if every disc
+        had unit mass, θ weighed in radii; 0 for a fixed DOF. Disc k alone would be stable below
+        2·√(m_k / its largest row), what density scaling equalises
+        (gbmpp.engine.density_scaling)."""
+        return np.asarray(self._core.unit_mass_stiffness())
+
     @property
     def timestep_flags(self) -> tuple[int, float]:
         """(list rebuilds at which a fixed timestep was above the new stability limit, the

@@ -18,6 +18,7 @@ from gbmpp.protocols.common import (
     cracks_since,
     loading_params,
     quasi_static_notes,
+    scale_for_test,
     validate,
 )
 from gbmpp.protocols.control import Control
@@ -48,13 +49,15 @@ def biaxial(
     chunk: int = 200,
     ramp_steps: int = 2000,
     servo_gain: float = 0.5,
+    density_scaling: bool = False,
     progress: bool = False,
     snapshots: Sequence[float] = (),
     control: Control | None = None,
 ) -> TestResult:
     """Consolidate a rectangular specimen to σ3 = `confinement` (Pa) on all sides, then load it
     axially while the side walls keep σ3. Strains count from the end of consolidation.
-    `control` (optional) checkpoints the running test and honours stop requests."""
+    `control` (optional) checkpoints the running test and honours stop requests.
+    density_scaling: as for ucs (gbmpp.engine.density_scaling)."""
     state = start_biaxial(
         spec,
         confinement,
@@ -65,6 +68,7 @@ def biaxial(
         ramp_steps=ramp_steps,
         servo_gain=servo_gain,
         snapshots=snapshots,
+        density_scaling=density_scaling,
     )
     return advance_biaxial(state, control=control, progress=progress)
 
@@ -80,6 +84,7 @@ def start_biaxial(
     p = loading_params(**params)
     left, right = _side_walls(spec)
     load = Loading.start(spec.sim, side_walls=(left, right))
+    scale_for_test(spec, p)
     # the sides move out at about ν·ε̇·W while loading: allow the servo 4× the platens' speed
     vmax = 2.0 * p["strain_rate"] * max(load.height0, load.width0)
     p |= {"confinement": confinement, "servo_gain": servo_gain, "servo_vmax": vmax}

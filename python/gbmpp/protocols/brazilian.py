@@ -20,6 +20,7 @@ from gbmpp.protocols.common import (
     cracks_since,
     loading_params,
     quasi_static_notes,
+    scale_for_test,
 )
 from gbmpp.protocols.control import Control
 from gbmpp.protocols.loading import drive
@@ -36,6 +37,7 @@ def brazilian(
     max_strain: float = 0.02,
     chunk: int = 200,
     ramp_steps: int = 2000,
+    density_scaling: bool = False,
     progress: bool = False,
     snapshots: Sequence[float] = (),
     control: Control | None = None,
@@ -44,7 +46,8 @@ def brazilian(
     Brazilian stress 2F/(πDt) of the mean platen force F, ``axial_strain`` the platen approach
     over D. The tensile strength is the stress at the first failure (the split, see
     gbmpp.analysis.failure), ``max_stress_pa`` the history's maximum. `control` (optional)
-    checkpoints the running test and honours stop requests."""
+    checkpoints the running test and honours stop requests. density_scaling: as for ucs
+    (gbmpp.engine.density_scaling)."""
     state = start_brazilian(
         spec,
         strain_rate=strain_rate,
@@ -53,6 +56,7 @@ def brazilian(
         chunk=chunk,
         ramp_steps=ramp_steps,
         snapshots=snapshots,
+        density_scaling=density_scaling,
     )
     return advance_brazilian(state, control=control, progress=progress)
 
@@ -65,6 +69,7 @@ def start_brazilian(spec: Specimen, **params: Any) -> TestState:
     load = Loading.start(spec.sim)
     # σ1 = F/(W₀t) in Loading.sample; the Brazilian stress is 2F/(πDt): rescale W₀
     load.width0 = np.pi * spec.outline.width / 2
+    scale_for_test(spec, p)
     load.sample()
     return TestState("brazilian", p, spec, load)
 

@@ -12,6 +12,7 @@ import numpy as np
 from gbmpp._version import __version__
 from gbmpp.analysis.quasi_static import quasi_static
 from gbmpp.engine import SOURCE_COMMIT
+from gbmpp.engine.density_scaling import scale_densities
 from gbmpp.engine.vocabulary import count_cracks
 from gbmpp.genesis import Specimen
 from gbmpp.io import TestResult
@@ -59,11 +60,17 @@ def loading_params(
     snapshots: Sequence[float],
     safety: float | None = None,
     damping: float | None = None,
+    density_scaling: bool = False,
 ) -> dict[str, Any]:
     """The platen-loading arguments every compression-type test takes, validated, as the JSON
     values a checkpoint keeps. safety (timestep safety factor) and damping (local damping) are
-    applied to the specimen when the test starts; None keeps the specimen's."""
+    applied to the specimen when the test starts; None keeps the specimen's. density_scaling:
+    equalise the discs' stability limits once the platens are on (scale_for_test)."""
     check_steps(chunk, ramp_steps)
+    if not isinstance(density_scaling, bool):
+        raise ValueError(
+            f"density_scaling = {density_scaling!r} is not allowed: it must be true or false"
+        )
     try:
         strains = [float(e) for e in snapshots]
     except (TypeError, ValueError):
@@ -82,6 +89,7 @@ def loading_params(
     return {
         "safety": safety,
         "damping": None if damping is None else float(damping),
+        "density_scaling": density_scaling,
         "strain_rate": validate("strain_rate", strain_rate, 0.0, 100.0),
         "stop_fraction": validate("stop_fraction", stop_fraction, 0.0, 1.0),
         "max_strain": validate("max_strain", max_strain, 0.0, 0.5),
@@ -97,6 +105,14 @@ def apply_numerics(spec: Specimen, params: dict[str, Any]) -> None:
         spec.sim.safety = params["safety"]
     if params["damping"] is not None:
         spec.sim.damping = params["damping"]
+
+
+def scale_for_test(spec: Specimen, params: dict[str, Any]) -> None:
+    """Density scaling when the test asks for it, after the platens are on (their springs count):
+    gbmpp.engine.density_scaling says what it changes. A checkpoint keeps the scaled densities,
+    so a resumed test does not scale again."""
+    if params.get("density_scaling", False):
+        scale_densities(spec.sim)
 
 
 def cracks_since(load: Loading) -> dict[str, np.ndarray]:
@@ -141,7 +157,11 @@ def base_summary(
         "gbmpp_version": __version__,
         "warnings": [*notes, *size_notes(spec)],
         "run": run_record(spec.sim.num_threads, SOURCE_COMMIT),
-        "numerics": {"timestep_safety": spec.sim.safety, "damping": spec.sim.damping},
+        "numerics": {
+            "timestep_safety": spec.sim.safety,
+            "damping": spec.sim.damping,
+            "density_scaling": bool(state.params.get("density_scaling", False)),
+        },
     }
 
 

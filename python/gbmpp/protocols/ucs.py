@@ -18,6 +18,7 @@ from gbmpp.protocols.common import (
     cracks_since,
     loading_params,
     quasi_static_notes,
+    scale_for_test,
 )
 from gbmpp.protocols.control import Control
 from gbmpp.protocols.loading import drive
@@ -44,6 +45,7 @@ def ucs(
     ramp_steps: int = 2000,
     safety: float | None = DEFAULT_SAFETY,
     damping: float | None = DEFAULT_DAMPING,
+    density_scaling: bool = False,
     progress: bool = False,
     snapshots: Sequence[float] = (),
     control: Control | None = None,
@@ -51,7 +53,9 @@ def ucs(
     """Run a UCS test on `spec` (its simulation is loaded in place). strain_rate in 1/s (each
     platen moves at ½ε̇H₀); stop when σ1 falls below stop_fraction × peak after the peak, or at
     max_strain. safety and damping are set on the specimen for the test (None keeps the
-    specimen's: PFC's 0.8 and 0.7). Returns the history, the crack log and the summary with
+    specimen's: PFC's 0.8 and 0.7). density_scaling gives every disc the density that equalises
+    its stability limit, the specimen's mass kept (gbmpp.engine.density_scaling: fewer steps,
+    changed inertia). Returns the history, the crack log and the summary with
     every threshold. `control` (optional) checkpoints the running test and honours stop
     requests."""
     state = start_ucs(
@@ -64,6 +68,7 @@ def ucs(
         snapshots=snapshots,
         safety=safety,
         damping=damping,
+        density_scaling=density_scaling,
     )
     return advance_ucs(state, control=control, progress=progress)
 
@@ -75,6 +80,7 @@ def start_ucs(spec: Specimen, **params: Any) -> TestState:
     p = loading_params(**params)
     apply_numerics(spec, p)
     load = Loading.start(spec.sim)
+    scale_for_test(spec, p)
     load.sample()
     return TestState("ucs", p, spec, load)
 
