@@ -69,7 +69,7 @@ def main() -> None:
             size={"width": 0.05, "height": 0.10},
             params={
                 "strain_rate": args.rate * (1 + k * 1e-9),
-                **({"density_scaling": True} if args.density_scaling else {}),
+                "density_scaling": args.density_scaling,
             },
             labels={
                 "k": k,

@@ -9,13 +9,20 @@
 
 using namespace gbm;
 
+namespace {
+// Two equal discs (R 1 mm, 2500 kg/m³) overlapping by 10 µm along x.
+void add_two_discs_on_axis(Simulation& sim) {
+  Vec2Array p(2, 2);
+  p << 0.0, 0.0, 1.99e-3, 0.0;
+  sim.add_discs(p, RealArray::Constant(2, 1e-3), RealArray::Constant(2, 2500.0));
+}
+}  // namespace
+
 TEST(Timestep, BoundIsExactForTwoDiscsOnAnAxis) {
   Simulation sim;
   const Real kn = 1e6;
   sim.set_linear(test::linear(kn, 0.0, 0.0));
-  Vec2Array p(2, 2);
-  p << 0.0, 0.0, 1.99e-3, 0.0;
-  sim.add_discs(p, RealArray::Constant(2, 1e-3), RealArray::Constant(2, 2500.0));
+  add_two_discs_on_axis(sim);
   const Real m = sim.state.particles.mass[0];
   // exact: ω² = 2kn/m (reduced mass m/2), Δt_crit = 2/ω
   EXPECT_NEAR(sim.stability_limit(), 2.0 / std::sqrt(2.0 * kn / m), 1e-12);
@@ -27,9 +34,7 @@ TEST(Timestep, BoundIsBelowTheTrueLimitWithShear) {
   Simulation sim;
   const Real kn = 1e6, ks = 1e6;
   sim.set_linear(test::linear(kn, ks, 0.5));
-  Vec2Array p(2, 2);
-  p << 0.0, 0.0, 1.99e-3, 0.0;
-  sim.add_discs(p, RealArray::Constant(2, 1e-3), RealArray::Constant(2, 2500.0));
+  add_two_discs_on_axis(sim);
   const Real m = sim.state.particles.mass[0];
   const Real exact = 2.0 / std::sqrt(6.0 * ks / m);
   EXPECT_LE(sim.stability_limit(), exact);
@@ -102,9 +107,7 @@ TEST(Timestep, UnitMassRowsOfTwoDiscsOnAnAxis) {
   Simulation sim;
   const Real kn = 1e6, ks = 4e5;
   sim.set_linear(test::linear(kn, ks, 0.5));
-  Vec2Array p(2, 2);
-  p << 0.0, 0.0, 1.99e-3, 0.0;
-  sim.add_discs(p, RealArray::Constant(2, 1e-3), RealArray::Constant(2, 2500.0));
+  add_two_discs_on_axis(sim);
   const std::vector<Real> rows = sim.unit_mass_stiffness();
   ASSERT_EQ(rows.size(), 6u);
   const Real norm1 = 2.0 + 2.0 * std::sqrt(2.0);

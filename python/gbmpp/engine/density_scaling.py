@@ -25,7 +25,7 @@ disc made light, with few springs, that gains contacts then lowers the timestep)
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -47,9 +47,6 @@ class DensityScaling:
     def gain(self) -> float:
         """The stability limit after over before: the fewer steps a test takes, as a factor."""
         return self.limit_after_s / self.limit_before_s
-
-    def to_dict(self) -> dict[str, float | int]:
-        return {**asdict(self), "gain": self.gain}
 
 
 def scale_densities(sim: Simulation) -> DensityScaling:
