@@ -6,7 +6,8 @@ which a rate ladder's differences cannot be read. Plan and criterion: bench/RESU
 "Chaos floor".
 
     python bench/bench_chaos.py [--seeds 201 202] [--rate 2] [--k 4] [--workers 2]
-        [--density-scaling] [--cache /tmp/recal/packings] [--out chaos.csv]
+        [--density-scaling] [--rock ldb-granite-2026-12-17] [--width 0.05 --height 0.10]
+        [--cache /tmp/recal/packings] [--out chaos.csv]
 """
 
 from __future__ import annotations
@@ -54,19 +55,22 @@ def main() -> None:
     ap.add_argument(
         "--density-scaling", action="store_true", help="the UCS with density scaling (theory.md)"
     )
+    # the validation's rock (packing_stiffness 1) and specimen: k = 0 repeats its rows
+    ap.add_argument("--rock", default="ldb-granite-2026-12-17", help="a preset's name")
+    ap.add_argument("--width", type=float, default=0.05, help="specimen width, m")
+    ap.add_argument("--height", type=float, default=0.10, help="specimen height, m")
     ap.add_argument("--cache", default="bench/.cache/packings")
     ap.add_argument("--out", default="chaos.csv")
     args = ap.parse_args()
     print(header(f"{args.workers} workers × 1 thread"))
-    # the validation's rock (packing_stiffness 1): k = 0 repeats its rows
-    rock = rocks.get("ldb-granite-2026-12-17").to_dict()
+    rock = rocks.get(args.rock).to_dict()
     tasks = [
         Task(
             name=f"chaos-{seed}-{k}",
             rock=rock,
             test="ucs",
             seed=seed,
-            size={"width": 0.05, "height": 0.10},
+            size={"width": args.width, "height": args.height},
             params={
                 "strain_rate": args.rate * (1 + k * 1e-9),
                 "density_scaling": args.density_scaling,

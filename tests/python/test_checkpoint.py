@@ -18,6 +18,7 @@ from gbmpp.protocols import (
     Control,
     Interrupted,
     biaxial,
+    loading,
     read_checkpoint,
     resume,
     ucs,
@@ -116,6 +117,36 @@ def test_interrupted_ucs_resumes_to_the_same_result(specimen_file, tmp_path, thr
     _assert_same(_engine_arrays(rest.specimen.sim), _engine_arrays(whole.specimen.sim))
     assert _same_summary(rest.summary, whole.summary)
     assert len(rest.snapshots) == len(whole.snapshots)
+
+
+def test_a_density_scaled_ucs_resumes_to_the_same_result(specimen_file, tmp_path, monkeypatch):
+    # the rescaling rule reads only the state, so a resumed test rescales where the whole one did
+    path, _ = specimen_file
+    rescalings: list[int] = []
+    real = loading.rescale_if_spread
+
+    def counted(sim):
+        record = real(sim)
+        if record is not None:
+            rescalings.append(sim.step)
+        return record
+
+    monkeypatch.setattr(loading, "rescale_if_spread", counted)
+    args = {**FAST, "density_scaling": True}
+    whole = _quiet(ucs, load_specimen(path, threads=1), **args)
+    done = list(rescalings)
+    assert done, "the test must rescale during loading for this to test the rule"
+    ckpt = tmp_path / "checkpoint.h5"
+    control = Control(checkpoint=ckpt, every_s=1e9, every_chunks=3, stop_after_chunks=7)
+    rescalings.clear()
+    with pytest.raises(Interrupted):
+        _quiet(ucs, load_specimen(path, threads=1), control=control, **args)
+    rest = _quiet(resume, read_checkpoint(ckpt, threads=1))
+    assert rescalings == done
+    for k in whole.history:
+        np.testing.assert_array_equal(rest.history[k], whole.history[k], err_msg=k)
+    _assert_same(_engine_arrays(rest.specimen.sim), _engine_arrays(whole.specimen.sim))
+    np.testing.assert_array_equal(rest.specimen.sim.densities, whole.specimen.sim.densities)
 
 
 def test_biaxial_interrupted_in_consolidation_resumes(specimen_file, tmp_path):

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from conftest import make_box_packing, make_two_discs, small_rock
 
-from gbmpp.engine.density_scaling import scale_densities
+from gbmpp.engine.density_scaling import RESCALE_SPREAD, rescale_if_spread, scale_densities
 from gbmpp.genesis.specimen import make_specimen
 from gbmpp.protocols import ucs
 from gbmpp.protocols.common import loading_params
@@ -58,6 +58,48 @@ def test_equal_discs_in_equal_surroundings_keep_their_density():
     record = scale_densities(sim)
     np.testing.assert_allclose(sim.densities, rho0, rtol=1e-12)
     assert record.gain == pytest.approx(1.0, rel=1e-12)
+
+
+def _spread(sim) -> float:
+    """max_k Q_k/m_k over Σ Q_k / Σ m_k, over the discs with a spring (1 right after a scaling)."""
+    need = sim.unit_mass_stiffness().max(axis=1)
+    mass = np.asarray(sim.masses)
+    on = need > 0
+    return float((need[on] / mass[on]).max() / (need[on].sum() / mass[on].sum()))
+
+
+def test_a_fresh_scaling_is_left_alone():
+    sim = make_box_packing(nx=10, ny=10)
+    scale_densities(sim)
+    rho = np.array(sim.densities)
+    assert _spread(sim) == pytest.approx(1.0, abs=1e-12)
+    assert rescale_if_spread(sim) is None
+    np.testing.assert_array_equal(sim.densities, rho)
+
+
+def test_a_drifted_scaling_is_made_again_and_a_small_drift_is_not():
+    sim = make_box_packing(nx=10, ny=10)
+    scale_densities(sim)
+    rho = np.array(sim.densities)
+    mass_scaled = np.array(sim.masses).sum()
+    # one disc 1 % lighter: its Q/m rises 1.01-fold, under the 1.04 that triggers a rescaling
+    small = rho.copy()
+    small[17] *= 0.99
+    sim.set_density(small)
+    assert 1.0 < _spread(sim) < RESCALE_SPREAD
+    assert rescale_if_spread(sim) is None
+    # one disc half as heavy: Q/m doubles, as a light disc's does when it gains springs
+    halved = rho.copy()
+    halved[17] *= 0.5
+    sim.set_density(halved)
+    assert _spread(sim) > RESCALE_SPREAD
+    mass_before = np.array(sim.masses).sum()
+    record = rescale_if_spread(sim)
+    assert record is not None and record.scaled_discs == 100
+    assert np.array(sim.masses).sum() == pytest.approx(mass_before, rel=1e-12)
+    assert _spread(sim) == pytest.approx(1.0, abs=1e-12)
+    # the springs did not change, so m_k = c·Q_k both times, c in the ratio of the two totals
+    np.testing.assert_allclose(sim.densities, rho * mass_before / mass_scaled, rtol=1e-12)
 
 
 def test_no_spring_is_refused_by_name():

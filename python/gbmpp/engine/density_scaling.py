@@ -3,7 +3,8 @@ kept): every disc gets a density for which its own stability limit is the same, 
 and stiffest discs no longer set the timestep of all the others.
 
 Explicit integration is stable while Δt < 2/ω_max. With unit masses, disc k's Gershgorin rows
-Q_k (N/m, the largest of its x, y and θ rows, θ weighed in radii: Simulation.unit_mass_stiffness)
+Q_k (N/m, the largest of its x, y and θ rows, θ weighed in radii:
+Simulation.unit_mass_stiffness)
 bound its own ω² by Q_k/m_k, so the disc with the largest Q_k/m_k sets the timestep. Setting
 m_k = c·Q_k makes Q_k/m_k = 1/c for every disc; c is chosen so that the specimen keeps its total
 mass, so its slowest mode (the platens against the specimen's mass) is about where it was and a
@@ -13,14 +14,23 @@ per-disc bound of the limit grows by √(c · max_k Q_k/m_k). The run uses the e
 which mixes the masses of the two discs of each spring and may gain less (DensityScaling.gain is
 what it gained).
 
+A test scales once when its platens are on and again whenever the springs have changed enough
+(rescale_if_spread, checked by the loading loop before every chunk): a disc made light while it
+had few springs gains contacts under load, mostly as cracks open, and the engine's timestep,
+recomputed at every list rebuild, would fall back towards the unscaled one (bench/RESULTS.md,
+"Density scaling": on a 25 × 50 mm specimen at 4/s one disc's Q_k grew 3.9-fold and the
+timestep fell from 24.7 to 16.4 ns; rescaling twice kept it at 24.7 ns). A rescaling keeps the
+velocities, so it changes the momentum and kinetic energy of the discs it reweighs; whether a
+scaled test stays within tolerance of the reference is what bench/RESULTS.md's run-time-against-
+error plan measures, not something assumed here.
+
 What it changes: inertia, not statics. A disc's density becomes c·Q_k/(πR_k²t); the inertia
 follows the density (I = m R²/2), so the total rotational inertia is not kept: mass moves to the
 small discs, so it falls. Wave speeds change locally (light, stiff discs are made heavier, large
-or weakly linked ones lighter), so dynamic effects (crack-tip speeds, the kinetic energy at a break)
-change, and a static equilibrium does not. The scaling is made once, when the test starts: a
-contact that closes later adds stiffness the scaling did not see, and the engine's automatic
-timestep, recomputed from the current springs at every list rebuild, keeps the run stable (a
-disc made light, with few springs, that gains contacts then lowers the timestep).
+or weakly linked ones lighter), so dynamic effects (crack-tip speeds, the kinetic energy at a
+break) change, and a static equilibrium does not. Between two scalings a contact that closes adds
+stiffness the scaling did not see; the engine's automatic timestep, recomputed from the current
+springs at every list rebuild, keeps the run stable meanwhile.
 """
 
 from __future__ import annotations
@@ -30,6 +40,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from gbmpp.engine.simulation import Simulation
+
+# max_k Q_k/m_k over Σ Q_k / Σ m_k above which a test scales again: the per-disc bound's limit
+# is then about 2 % (√1.04) below the equalised one
+RESCALE_SPREAD = 1.04
 
 
 @dataclass(frozen=True)
@@ -53,14 +67,35 @@ def scale_densities(sim: Simulation) -> DensityScaling:
     """Give every disc with a spring on it the density that equalises its own stability limit,
     keeping the total mass of those discs (module docstring). Discs with no spring keep theirs.
     Raises ValueError when no disc has a spring (there is nothing to scale)."""
-    before = sim.stability_limit()
     need = sim.unit_mass_stiffness().max(axis=1)  # (N,) N/m
-    scaled = need > 0.0  # (N,) bool: the discs with a spring (a NaN row is left out too)
-    if not scaled.any():
+    if not (need > 0.0).any():
         raise ValueError(
             "density scaling needs springs (contacts, bonds or joints) on the discs: none of the "
             f"{sim.n_particles} discs has one"
         )
+    return _scale(sim, need)
+
+
+def rescale_if_spread(sim: Simulation, spread: float = RESCALE_SPREAD) -> DensityScaling | None:
+    """Scale again (scale_densities) when the springs have changed since the last scaling so
+    that the largest Q_k/m_k exceeds `spread` × the mean Σ Q_k / Σ m_k over the discs with a
+    spring (1 right after a scaling); None when it does not, or when no disc has a spring. The
+    rule reads only the current state, so a test resumed from a checkpoint rescales at the same
+    steps as one run through."""
+    need = sim.unit_mass_stiffness().max(axis=1)  # (N,) N/m
+    scaled = need > 0.0  # (N,) bool
+    if not scaled.any():
+        return None
+    mass = np.asarray(sim.masses)[scaled]  # kg
+    if (need[scaled] / mass).max() <= spread * need[scaled].sum() / mass.sum():
+        return None
+    return _scale(sim, need)
+
+
+def _scale(sim: Simulation, need: np.ndarray) -> DensityScaling:
+    """m_k = c·need_k on the discs with need_k > 0 (`need` (N,) N/m), Σ m kept over them."""
+    before = sim.stability_limit()
+    scaled = need > 0.0  # (N,) bool: the discs with a spring (a NaN row is left out too)
     mass = np.array(sim.masses)  # (N,) kg, a copy: set_density below reallocates the view
     c = mass[scaled].sum() / need[scaled].sum()  # s²: mass per unit stiffness
     factor = np.ones_like(mass)  # (N,) new/old density, dimensionless

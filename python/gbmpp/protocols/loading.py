@@ -8,6 +8,7 @@ from collections.abc import Callable
 from tqdm import tqdm
 
 from gbmpp.engine import SimulationError
+from gbmpp.engine.density_scaling import rescale_if_spread
 from gbmpp.io.vtk import snapshot
 from gbmpp.protocols.control import Control
 from gbmpp.protocols.eta import steps_left
@@ -30,14 +31,17 @@ def drive(
     snapshots) until the stress falls below stop_fraction × peak
     after the peak, or the axial strain reaches max_strain. Returns why it stopped.
     `before_chunk` (optional) runs before every chunk and returns the lateral stress to record
-    (biaxial servo). A VTK snapshot is kept before loading begins (strain 0), at the first
-    sample past each snapshot strain, and at the end. Everything the loop needs is read from the
+    (biaxial servo). With density_scaling in the params, the densities are scaled again before a
+    chunk whenever the springs have drifted from the last scaling (rescale_if_spread). A VTK
+    snapshot is kept before loading begins (strain 0), at the first sample past each snapshot
+    strain, and at the end. Everything the loop needs is read from the
     state, so a test resumed from a checkpoint (`control` polls between chunks) continues
     exactly as it would have."""
     load, p = state.load, state.params
     chunk, ramp_steps = int(p["chunk"]), int(p["ramp_steps"])
     stop_fraction, max_strain = float(p["stop_fraction"]), float(p["max_strain"])
     sim = load.sim
+    rescale = bool(p.get("density_scaling", False))  # keep the discs' limits equal under load
     if not load.snapshots and sim.step == load.start_step:  # the state before loading: strain 0
         load.snapshots.append((0.0, snapshot(sim)))
         load.initial_snapshot = True
@@ -58,6 +62,8 @@ def drive(
             sim.set_wall_velocity(load.bottom, (0.0, speed * ramp))
             sim.set_wall_velocity(load.top, (0.0, -speed * ramp))
             lateral = before_chunk(load) if before_chunk else 0.0
+            if rescale:
+                rescale_if_spread(sim)
             sim.run(chunk)
             bar.update(chunk)
             row = load.sample(lateral)
