@@ -13,6 +13,9 @@ none of them is one of docs/heterogeneity-plan.md's tests, and none changes an a
 4. The strength-scatter arm: σc and the onset of each scatter level against its unscattered
    cell (the same grains, paired by seed), beside the σc range of the between family at d̄ 2.3 mm.
 
+5. The plan's T4 model with a 95 % CI on every coefficient, which the plan asks for and the
+   planned analysis's output lacks (it keeps their point estimates): planned, computed late.
+
 It first prints the two per-cell columns the plan's "also reported" list names and the sweep's
 summary.md leaves out: the realised d̄ and the grain count (mean ± sd over the cell's seeds).
 """
@@ -122,3 +125,13 @@ for cv in sorted({float(r["strength_cv"]) for r in scatter}):
             f"  cv {cv:.2f}, {label}: {diff.mean():+.1f} MPa [{diff.mean() - half:+.1f}, "
             f"{diff.mean() + half:+.1f}] over {len(diff)} seeds"
         )
+
+print("5. The plan's T4 model, ratio = a + b σc + c P + d P σc (σc in MPa), with 95 % CIs")
+print("   (planned coefficients; heterogeneity-fit.json keeps their point estimates only)")
+paired = [*between, *scatter]
+sc = column(paired, "peak_stress_pa") / 1e6
+pp = column(paired, "P")
+x_t4 = np.column_stack([np.ones_like(sc), sc, pp, pp * sc])
+for label in ("sigma_ci/sigma_c", "sigma_cd/sigma_c"):
+    fit = ols(x_t4, outcome(paired, label))
+    print(f"  {label}: " + "; ".join(f"{n} {ci(fit, i)}" for i, n in enumerate("abcd")))
