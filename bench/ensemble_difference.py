@@ -4,7 +4,8 @@ an ensemble criterion"): how far a rung's ensemble lies from a reference ensembl
     python bench/ensemble_difference.py --reference docs/data/ldb-recal-chaos-2.csv \
         --rung docs/data/ldb-recal-chaos-2-scaled.csv
 
-Each CSV holds bench_chaos.py's rows (several runs per seed: its k). Per quantity and seed s,
+Each CSV holds bench_chaos.py's rows (several runs per seed: its k); an ensemble may span files
+(e.g. the k = 0 run of a sweep table beside the k ≥ 1 runs). Per quantity and seed s,
 d_s = m_rung,s − m_ref,s (m the mean of the seed's runs) with variance v_s = S²_rung,s/n_rung,s +
 S²_ref,s/n_ref,s (S² the sample variance; the plan's (S² + S²)/4 for four runs each). D is the
 mean of d_s over the seeds, relative to the mean of the reference means, with variance
@@ -25,12 +26,14 @@ from scipy import stats
 from bench_chaos import JUDGED
 
 
-def by_seed(path: str, column: str) -> dict[int, np.ndarray]:
-    """{seed: (runs,) the column's values} from one bench_chaos CSV."""
+def by_seed(paths: list[str], column: str) -> dict[int, np.ndarray]:
+    """{seed: (runs,) the column's values} from bench_chaos CSVs (or sweep tables: any CSV with
+    a seed column and the quantity's), all rows of all files."""
     out: dict[int, list[float]] = defaultdict(list)
-    with open(path) as f:
-        for row in csv.DictReader(f):
-            out[int(row["seed"])].append(float(row[column]))
+    for path in paths:
+        with open(path) as f:
+            for row in csv.DictReader(f):
+                out[int(row["seed"])].append(float(row[column]))
     return {s: np.array(v) for s, v in out.items()}
 
 
@@ -69,8 +72,8 @@ def reading(d: dict[str, float], tolerance: float) -> tuple[str, tuple[float, fl
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--reference", required=True, help="bench_chaos.py CSV of the reference")
-    ap.add_argument("--rung", required=True, help="bench_chaos.py CSV of the rung")
+    ap.add_argument("--reference", nargs="+", required=True, help="CSVs of the reference")
+    ap.add_argument("--rung", nargs="+", required=True, help="CSVs of the rung")
     ap.add_argument("--tolerance", type=float, default=0.02, help="relative, ±")
     args = ap.parse_args()
     print("| quantity | D | 90 % interval | reading |")
