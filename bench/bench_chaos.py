@@ -7,13 +7,19 @@ which a rate ladder's differences cannot be read. Plan and criterion: bench/RESU
 
     python bench/bench_chaos.py [--seeds 201 202] [--rate 2] [--k 4] [--workers 2]
         [--density-scaling] [--rock ldb-granite-2026-12-17] [--width 0.05 --height 0.10]
-        [--cache /tmp/recal/packings] [--out chaos.csv]
+        [--cache /tmp/recal/packings] [--out chaos.csv] [--done chaos-done.jsonl]
+
+With --done, each finished run's row is appended to that file as it finishes, and a run whose
+row is already there (status ok) is not run again: an ensemble of long runs (0.25/s: about
+45 minutes each on one core) may span sittings, the file committed between them.
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import json
+from pathlib import Path
 
 from bench_step import header
 from gbmpp import rocks
@@ -61,6 +67,7 @@ def main() -> None:
     ap.add_argument("--height", type=float, default=0.10, help="specimen height, m")
     ap.add_argument("--cache", default="bench/.cache/packings")
     ap.add_argument("--out", default="chaos.csv")
+    ap.add_argument("--done", help="JSON lines of finished rows: appended to, and resumed from")
     args = ap.parse_args()
     print(header(f"{args.workers} workers × 1 thread"))
     rock = rocks.get(args.rock).to_dict()
@@ -84,7 +91,7 @@ def main() -> None:
         for seed in args.seeds
         for k in range(args.from_k, args.k + 1)
     ]
-    rows = run_local(tasks, workers=args.workers, threads=1, packing_cache=args.cache)
+    rows = run_resumable(tasks, args)
     with open(args.out, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(COLUMNS)
@@ -98,6 +105,29 @@ def main() -> None:
             v = [float(r[col]) for r in mine]
             spread = (max(v) - min(v)) / (sum(v) / len(v))
             print(f"| {seed} | {name} | {min(v):.4g} | {max(v):.4g} | {spread:.2%} |")
+
+
+def run_resumable(tasks: list[Task], args: argparse.Namespace) -> list[dict]:
+    """The tasks' rows in task order: those of args.done's file kept, the others run (and
+    appended to it as each finishes)."""
+    done: dict[str, dict] = {}
+    path = Path(args.done) if args.done else None
+    if path is not None and path.exists():
+        for line in path.read_text().splitlines():
+            row = json.loads(line)
+            if row.get("status") == "ok":
+                done[row["name"]] = row
+    todo = [t for t in tasks if t.name not in done]
+    print(f"{len(tasks) - len(todo)} runs finished before, {len(todo)} to run", flush=True)
+
+    def keep(_: int, row: dict) -> None:
+        if path is not None:
+            with path.open("a") as f:
+                f.write(json.dumps(row, default=float) + "\n")
+
+    new = run_local(todo, workers=args.workers, threads=1, packing_cache=args.cache, on_done=keep)
+    done |= {t.name: row for t, row in zip(todo, new, strict=True)}
+    return [done[t.name] for t in tasks]
 
 
 if __name__ == "__main__":

@@ -119,7 +119,10 @@ def test_interrupted_ucs_resumes_to_the_same_result(specimen_file, tmp_path, thr
     assert len(rest.snapshots) == len(whole.snapshots)
 
 
-def test_a_density_scaled_ucs_resumes_to_the_same_result(specimen_file, tmp_path, monkeypatch):
+@pytest.mark.parametrize("threads", [1, 2])
+def test_a_density_scaled_ucs_resumes_to_the_same_result(
+    specimen_file, tmp_path, monkeypatch, threads
+):
     # the rescaling rule reads only the state, so a resumed test rescales where the whole one did
     path, _ = specimen_file
     rescalings: list[int] = []
@@ -140,9 +143,11 @@ def test_a_density_scaled_ucs_resumes_to_the_same_result(specimen_file, tmp_path
     control = Control(checkpoint=ckpt, every_s=1e9, every_chunks=3, stop_after_chunks=7)
     rescalings.clear()
     with pytest.raises(Interrupted):
-        _quiet(ucs, load_specimen(path, threads=1), control=control, **args)
-    rest = _quiet(resume, read_checkpoint(ckpt, threads=1))
+        _quiet(ucs, load_specimen(path, threads=threads), control=control, **args)
+    before_stop = len(rescalings)
+    rest = _quiet(resume, read_checkpoint(ckpt, threads=threads))
     assert rescalings == done
+    assert len(done) > before_stop, "a rescaling must fall in the resumed part"
     for k in whole.history:
         np.testing.assert_array_equal(rest.history[k], whole.history[k], err_msg=k)
     _assert_same(_engine_arrays(rest.specimen.sim), _engine_arrays(whole.specimen.sim))

@@ -11,7 +11,7 @@ from conftest import make_box_packing, make_two_discs, small_rock
 
 from gbmpp.engine.density_scaling import RESCALE_SPREAD, rescale_if_spread, scale_densities
 from gbmpp.genesis.specimen import make_specimen
-from gbmpp.protocols import ucs
+from gbmpp.protocols import loading, ucs
 from gbmpp.protocols.common import loading_params
 
 
@@ -136,3 +136,34 @@ def test_a_scaled_ucs_takes_fewer_steps_with_the_same_elastic_response(plain_and
     # ladder); 2 % allows that and the coarse specimen's scatter between two loadings
     assert scaled["youngs_modulus_pa"] == pytest.approx(plain["youngs_modulus_pa"], rel=0.02)
     assert scaled["poisson_ratio"] == pytest.approx(plain["poisson_ratio"], rel=0.02)
+
+
+def test_the_loading_loop_keeps_the_limits_equal_before_every_chunk(monkeypatch):
+    # after the rule has run, before a chunk, no disc's Q/m lies more than the spread above the
+    # mean: the loop calls it before every chunk, and it equalises when it must
+    spreads: list[float] = []
+    rescaled = 0
+    real = loading.rescale_if_spread
+
+    def checked(sim):
+        nonlocal rescaled
+        record = real(sim)
+        rescaled += record is not None
+        spreads.append(_spread(sim))
+        return record
+
+    monkeypatch.setattr(loading, "rescale_if_spread", checked)
+    spec = make_specimen(small_rock(), width=0.02, height=0.04, seed=3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        result = ucs(spec, strain_rate=4.0, density_scaling=True, max_strain=0.004, chunk=100)
+    assert len(spreads) == len(result.history["step"]) - 1  # one call per chunk
+    assert max(spreads) <= RESCALE_SPREAD
+    assert rescaled >= 1, "the test must drift past the spread for this to test the rescaling"
+    assert result.summary["numerics"]["density_rescale_spread"] == RESCALE_SPREAD
+
+
+def test_an_unscaled_test_records_no_rescaling_rule(plain_and_scaled):
+    plain, scaled = (r.summary for r in plain_and_scaled)
+    assert plain["numerics"]["density_rescale_spread"] is None
+    assert scaled["numerics"]["density_rescale_spread"] == RESCALE_SPREAD

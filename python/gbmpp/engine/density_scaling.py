@@ -16,10 +16,9 @@ what it gained).
 
 A test scales once when its platens are on and again whenever the springs have changed enough
 (rescale_if_spread, checked by the loading loop before every chunk): a disc made light while it
-had few springs gains contacts under load, mostly as cracks open, and the engine's timestep,
-recomputed at every list rebuild, would fall back towards the unscaled one (bench/RESULTS.md,
-"Density scaling": on a 25 × 50 mm specimen at 4/s one disc's Q_k grew 3.9-fold and the
-timestep fell from 24.7 to 16.4 ns; rescaling twice kept it at 24.7 ns). A rescaling keeps the
+had few springs can gain contacts under load, and the engine's timestep, recomputed at every
+list rebuild, then falls back towards the unscaled one (bench/RESULTS.md, "Density scaling under
+load"; python bench/bench_density_trace.py). A rescaling keeps the
 velocities, so it changes the momentum and kinetic energy of the discs it reweighs; whether a
 scaled test stays within tolerance of the reference is what bench/RESULTS.md's run-time-against-
 error plan measures, not something assumed here.

@@ -12,7 +12,7 @@ import numpy as np
 from gbmpp._version import __version__
 from gbmpp.analysis.quasi_static import quasi_static
 from gbmpp.engine import SOURCE_COMMIT
-from gbmpp.engine.density_scaling import scale_densities
+from gbmpp.engine.density_scaling import RESCALE_SPREAD, scale_densities
 from gbmpp.engine.vocabulary import count_cracks
 from gbmpp.genesis import Specimen
 from gbmpp.io import TestResult
@@ -161,6 +161,10 @@ def base_summary(
             "timestep_safety": spec.sim.safety,
             "damping": spec.sim.damping,
             "density_scaling": bool(state.params.get("density_scaling", False)),
+            # the loading loop's rescaling rule (rescale_if_spread); null: no density scaling
+            "density_rescale_spread": (
+                RESCALE_SPREAD if state.params.get("density_scaling", False) else None
+            ),
         },
     }
 
