@@ -123,7 +123,8 @@ def run_resumable(tasks: list[Task], args: argparse.Namespace) -> list[dict]:
     def keep(_: int, row: dict) -> None:
         if path is not None:
             with path.open("a") as f:
-                f.write(json.dumps(row, default=float) + "\n")
+                kept = {k: row.get(k) for k in ("name", "status", "error", *COLUMNS)}
+                f.write(json.dumps(kept, default=float) + "\n")
 
     new = run_local(todo, workers=args.workers, threads=1, packing_cache=args.cache, on_done=keep)
     done |= {t.name: row for t, row in zip(todo, new, strict=True)}
