@@ -28,12 +28,20 @@ from bench_chaos import JUDGED
 
 def by_seed(paths: list[str], column: str) -> dict[int, np.ndarray]:
     """{seed: (runs,) the column's values} from bench_chaos CSVs (or sweep tables: any CSV with
-    a seed column and the quantity's), all rows of all files."""
+    a seed column and the quantity's; a row without k is k = 0), every ok row of every file;
+    a (seed, k) given twice is refused."""
     out: dict[int, list[float]] = defaultdict(list)
+    seen: set[tuple[int, str]] = set()  # (seed, k): a run given twice would count twice
     for path in paths:
         with open(path) as f:
             for row in csv.DictReader(f):
-                out[int(row["seed"])].append(float(row[column]))
+                if row.get("status", "ok") != "ok":
+                    continue  # a failed run of a sweep table carries no value
+                seed, k = int(row["seed"]), row.get("k", "0")  # a sweep table's row is k = 0
+                if (seed, k) in seen:
+                    raise ValueError(f"{path}: seed {seed}, k = {k} is given twice")
+                seen.add((seed, k))
+                out[seed].append(float(row[column]))
     return {s: np.array(v) for s, v in out.items()}
 
 
