@@ -229,6 +229,10 @@ ROCK_SPEC = {
     "isotropic_stress": (st.floats(1e3, 1e8), wild_number(1e3, 1e8)),
     # 1, or above 1000 σ0/E* (0.1 at the largest σ0 here, 1e8 Pa on E* = 1e9 Pa)
     "packing_stiffness": (st.one_of(st.just(1.0), st.floats(0.1, 1.0)), wild_number(0.001, 1.0)),
+    "specimen_relaxation": (
+        st.sampled_from(rocks.model.SPECIMEN_RELAXATIONS),
+        st.one_of(st.just("Fire"), junk),
+    ),
     "notes": (
         st.dictionaries(st.text(max_size=3), st.text(max_size=3), max_size=2),
         st.one_of(
@@ -274,6 +278,9 @@ def test_rock_fields(f: dict[str, Any]) -> None:
     elif float(q) < 1 and "isotropic_stress" not in bad and "contact" not in bad:
         if float(q) < 1000 * float(f["isotropic_stress"]) / f["contact"].emod:
             bad["packing_stiffness"] = ("packing_stiffness",)
+    relaxation = f["specimen_relaxation"]
+    if not (isinstance(relaxation, str) and relaxation in rocks.model.SPECIMEN_RELAXATIONS):
+        bad["specimen_relaxation"] = ("specimen_relaxation",)
     # the cross-field rules, where their fields are good
     if "minerals" not in bad:
         names = [m.name for m in minerals_]

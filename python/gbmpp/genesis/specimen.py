@@ -20,6 +20,7 @@ from gbmpp.genesis.cache import cached_pack_box, rock_packing_inputs
 from gbmpp.genesis.geometry import Outline, containing_polygon
 from gbmpp.genesis.grains import METHODS, GrainStructure, build_grains
 from gbmpp.genesis.packing import Packing, check_threads, uniform_radii
+from gbmpp.genesis.relaxation import relax_specimen
 from gbmpp.genesis.vessel import POLYGON_SIDES, Vessel
 from gbmpp.rocks import LinearContact, Rock
 from gbmpp.rocks.heterogeneity import design_heterogeneity, realised_heterogeneity
@@ -327,10 +328,7 @@ def make_specimen(
         )
     lap("links")
     # the vessel is gone: relax the locked-in genesis stress into the bonds
-    for _ in range(40):
-        sim.run(250)
-        if sim.force_ratio() < 1e-4:
-            break
+    relax_specimen(sim, rock.specimen_relaxation)
     lap("relaxation")
 
     spec = Specimen(

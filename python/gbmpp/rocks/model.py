@@ -37,6 +37,9 @@ POROSITY_RANGE = (0.10, 0.40)
 # overlaps below ~1e-3 of a radius, where the overlap map's first-order geometry holds (at 250
 # the map lost a third of the contacts of a 5,075-disc box; docs/theory.md, "Fine packing")
 MIN_STIFFNESS_OVER_STRESS = 1000.0
+# how the bonded specimen relaxes once the vessel is gone (gbmpp.genesis.relaxation): local
+# damping (PFC's, the default) or FIRE minimisation
+SPECIMEN_RELAXATIONS = ("damped", "fire")
 
 
 def check_packing_stiffness(value: object, emod: float, isotropic_stress: float) -> float:
@@ -130,6 +133,8 @@ class Rock:
     # the fine packing's contact stiffness as a fraction of [contact] emod's (1: PFC's own);
     # below 1 the packing relaxes faster and its overlaps are then scaled to the contacts' own
     packing_stiffness: float = 1.0
+    # the bonded specimen's relaxation after the vessel is removed (SPECIMEN_RELAXATIONS)
+    specimen_relaxation: str = "damped"
 
     def __post_init__(self) -> None:
         _name("rock name", self.name)
@@ -178,6 +183,14 @@ class Rock:
             )
         finite_positive("isotropic_stress", self.isotropic_stress)
         check_packing_stiffness(self.packing_stiffness, self.contact.emod, self.isotropic_stress)
+        if (
+            not isinstance(self.specimen_relaxation, str)
+            or self.specimen_relaxation not in SPECIMEN_RELAXATIONS
+        ):
+            raise ValueError(
+                f"specimen_relaxation = {self.specimen_relaxation!r} is not allowed: it must be "
+                + " or ".join(repr(v) for v in SPECIMEN_RELAXATIONS)
+            )
         cracked = number("microcrack_fraction", self.microcrack_fraction, "a number in [0, 1)")
         if not (math.isfinite(cracked) and 0 <= cracked < 1):
             raise ValueError(
@@ -263,6 +276,11 @@ class Rock:
             | ({} if self.grain_structure else {"grain_structure": False})
             # written only where it is not 1: the dict (cache keys, files) of earlier versions
             | ({} if self.packing_stiffness == 1 else {"packing_stiffness": self.packing_stiffness})
+            | (
+                {}
+                if self.specimen_relaxation == "damped"
+                else {"specimen_relaxation": self.specimen_relaxation}
+            )
             | ({"joint_scatter": joint_scatter["scatter"]} if joint_scatter else {})
             | {"minerals": minerals, "notes": dict(self.notes)}
         )
@@ -285,6 +303,7 @@ def _rock_from_dict(data: Mapping[str, Any], source: str) -> Rock:
             "porosity",
             "isotropic_stress",
             "packing_stiffness",
+            "specimen_relaxation",
             "microcrack_fraction",
             "contact",
             "joint",

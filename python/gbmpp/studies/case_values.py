@@ -13,7 +13,7 @@ from gbmpp.util.config import check_table
 from gbmpp.util.validate import finite_positive
 
 SCALARS: tuple[str, ...] = ("radius_min", "radius_ratio", "porosity", "isotropic_stress")
-SCALARS += ("microcrack_fraction", "packing_stiffness")
+SCALARS += ("microcrack_fraction", "packing_stiffness", "specimen_relaxation")
 TABLES = ("contact", "joint", "boundary_flat_joint", "bond")
 
 
