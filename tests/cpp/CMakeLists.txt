@@ -13,6 +13,7 @@ add_executable(gbm_tests
   test_checkpoint.cpp
   test_no_allocation.cpp
   test_fire.cpp
+  test_contact_loop.cpp
 )
 target_link_libraries(gbm_tests PRIVATE gbm_core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(gbm_tests DISCOVERY_TIMEOUT 60)

@@ -1,13 +1,109 @@
 // Family 1: linear frictional contacts between discs (PFC `linear`), the contact loop.
+//
+// Each chunk is done in blocks: a scalar pass gathers the pairs' inputs (forces/pair_block.hpp),
+// then a branch-free pass evaluates the law on them, vectorised, bit for bit the scalar law of
+// LinearEvaluator::update and pair_frame (energy sums stay in contact order).
 #include <algorithm>
 #include <cmath>
 
 #include "gbm/forces/chunks.hpp"
 #include "gbm/forces/forces.hpp"
-#include "gbm/forces/pair_frame.hpp"
+#include "gbm/forces/pair_block.hpp"
 #include "gbm/models/linear.hpp"
 
 namespace gbm {
+namespace {
+
+/// The law on one gathered block, written to the table's rows c0 … c0 + n − 1. Track: also the
+/// per-contact strain energy and friction dissipation (LinearEvaluator's) into g. Out of line:
+/// inlined into its caller, the loop is no longer vectorised by GCC 12.
+template <bool Track>
+[[gnu::noinline]] void evaluate_block(ContactTable& C, Index c0, Index n, Real dt, PairBlock& g) {
+  Real* fn_out = C.fn.data() + c0;
+  Real* fs_io = C.fs.data() + c0;
+  Real* fx_out = C.fx.data() + c0;
+  Real* fy_out = C.fy.data() + c0;
+  Real* mi_out = C.mi.data() + c0;
+  Real* mj_out = C.mj.data() + c0;
+  const Real* kn_in = C.kn.data() + c0;
+  const Real* ks_in = C.ks.data() + c0;
+  const Real* mu_in = C.mu.data() + c0;
+#pragma omp simd
+  for (Index k = 0; k < n; ++k) {
+    const Real dx = g.dx[k], dy = g.dy[k];
+    const Real sum_r = g.ri[k] + g.rj[k];
+    const Real d2 = dx * dx + dy * dy;
+    const bool touching = d2 < sum_r * sum_r;
+    // pair_frame(dx, dy, √d2); every quotient is formed in every lane and selected after
+    // (a select, not a branch, so the loop vectorises; unused lanes may hold inf or NaN)
+    const Real d = std::sqrt(d2);
+    const Real recip_d = 1.0 / d;
+    const Real inv_d = d > 0.0 ? recip_d : 0.0;
+    const Real nx = d > 0.0 ? dx * inv_d : 1.0;
+    const Real ny = dy * inv_d;
+    const Real overlap = sum_r - d;
+    const Real ai = g.ri[k] - 0.5 * overlap, aj = g.rj[k] - 0.5 * overlap;
+    // relative velocity of j w.r.t. i at the contact point, along t̂ = (−ny, nx)
+    const Real vt = g.dvx[k] * (-ny) + g.dvy[k] * nx - g.wj[k] * aj - g.wi[k] * ai;
+    const Real shear_increment = vt * dt;
+    // LinearEvaluator::update: open (overlap ≤ 0) gives no force
+    const Real fs_old = fs_io[k], kn = kn_in[k], ks = ks_in[k];
+    const bool pressed = overlap > 0.0;
+    // the law on every lane; an open lane (overlap ≤ 0) is zeroed after, as update() returns
+    // zeros for it (its limit then is never read)
+    const Real fn_pressed = kn * overlap;
+    const Real trial = fs_old - ks * shear_increment;
+    const Real limit = mu_in[k] * fn_pressed;
+    const bool slip = std::abs(trial) > limit;
+    const Real fs_pressed = slip ? std::copysign(limit, trial) : trial;
+    const Real fn = pressed ? fn_pressed : 0.0;
+    const Real fs = pressed ? fs_pressed : 0.0;
+    const Real fx = fn * nx - fs * ny;
+    const Real fy = fn * ny + fs * nx;
+    const Real mi = -ai * fs, mj = -aj * fs;
+    if constexpr (Track) {
+      // LinearEvaluator::energy and update's slip dissipation; a contact that opened gives
+      // back its shear spring's energy as friction
+      const Real normal_energy = 0.5 * fn * fn / kn, shear_energy = 0.5 * fs * fs / ks;
+      const Real e_n = kn > 0.0 ? normal_energy : 0.0;
+      const Real e = ks > 0.0 ? e_n + shear_energy : e_n;
+      const Real slip_loss =
+          -0.5 * shear_increment * (fs_old + fs) - 0.5 * (fs * fs - fs_old * fs_old) / ks;
+      const Real slip_lost = slip ? slip_loss : 0.0;
+      const Real slip_kept = ks > 0.0 ? slip_lost : 0.0;
+      const Real slipped = pressed ? slip_kept : 0.0;
+      const Real shear_held = 0.5 * fs_old * fs_old / ks;
+      const Real released = fs_old != 0.0 ? shear_held : 0.0;
+      g.energy[k] = touching ? e : 0.0;
+      g.lost[k] = touching ? slipped : released;
+    }
+    fn_out[k] = touching ? fn : 0.0;
+    fs_io[k] = touching ? fs : 0.0;
+    fx_out[k] = touching ? fx : 0.0;
+    fy_out[k] = touching ? fy : 0.0;
+    mi_out[k] = touching ? mi : 0.0;
+    mj_out[k] = touching ? mj : 0.0;
+  }
+}
+
+template <bool Track>
+void contact_chunk(const ParticleView& p, ContactTable& C, Index c_begin, Index c_end, Real dt,
+                   Real& strain, Real& friction) {
+  PairBlock g;
+  for (Index c0 = c_begin; c0 < c_end; c0 += kPairBlock) {
+    const Index n = std::min(kPairBlock, c_end - c0);
+    gather_pairs(p, C.i.data(), C.j.data(), c0, n, g);
+    evaluate_block<Track>(C, c0, n, dt, g);
+    if constexpr (Track) {
+      for (Index k = 0; k < n; ++k) {  // in contact order, as the scalar loop added them
+        strain += g.energy[k];
+        friction += g.lost[k];
+      }
+    }
+  }
+}
+
+}  // namespace
 
 FamilyTotals linear_contact_forces(const Model& model, State& state, Workspace& work, Real dt,
                                    int threads) {
@@ -18,44 +114,16 @@ FamilyTotals linear_contact_forces(const Model& model, State& state, Workspace& 
   const Index nchunk = n_chunks(nc);
   work.sum_a.assign(static_cast<std::size_t>(nchunk), 0.0);  // strain energy
   work.sum_b.assign(static_cast<std::size_t>(nchunk), 0.0);  // friction dissipation
-  const Real* px = P.pos.data();
-  const Real* pv = P.vel.data();
-  const Real* pw = P.spin.data();
-  const Real* pr = P.radius.data();
+  const ParticleView p{P.pos.data(), P.vel.data(), P.spin.data(), P.radius.data()};
 
 #pragma omp parallel for schedule(static) num_threads(threads) if (nchunk > 1)
   for (Index ch = 0; ch < nchunk; ++ch) {
     Real strain = 0.0, friction = 0.0;
-    const Index c1 = std::min(nc, (ch + 1) * kChunk);
-    for (Index c = ch * kChunk; c < c1; ++c) {
-      const Index a = C.i[c], b = C.j[c];
-      const Real dx = px[2 * b] - px[2 * a], dy = px[2 * b + 1] - px[2 * a + 1];
-      const Real sum_r = pr[a] + pr[b];
-      const Real d2 = dx * dx + dy * dy;
-      if (!(d2 < sum_r * sum_r)) {
-        if (track && C.fs[c] != 0.0) friction += 0.5 * C.fs[c] * C.fs[c] / C.ks[c];
-        C.fn[c] = C.fs[c] = C.fx[c] = C.fy[c] = C.mi[c] = C.mj[c] = 0.0;
-        continue;
-      }
-      const PairFrame f = pair_frame(dx, dy, std::sqrt(d2));
-      const Real overlap = sum_r - f.d;
-      const Real ai = pr[a] - 0.5 * overlap, aj = pr[b] - 0.5 * overlap;
-      // relative velocity of j w.r.t. i at the contact point, along t̂ = (−ny, nx)
-      const Real vt = (pv[2 * b] - pv[2 * a]) * (-f.ny) + (pv[2 * b + 1] - pv[2 * a + 1]) * f.nx -
-                      pw[b] * aj - pw[a] * ai;
-      const LinearUpdate u =
-          LinearEvaluator::update(overlap, vt * dt, C.fs[c], C.kn[c], C.ks[c], C.mu[c]);
-      C.fn[c] = u.fn;
-      C.fs[c] = u.fs;
-      C.fx[c] = u.fn * f.nx - u.fs * f.ny;
-      C.fy[c] = u.fn * f.ny + u.fs * f.nx;
-      C.mi[c] = -ai * u.fs;
-      C.mj[c] = -aj * u.fs;
-      if (track) {
-        strain += LinearEvaluator::energy(u.fn, u.fs, C.kn[c], C.ks[c]);
-        friction += u.dissipated;
-      }
-    }
+    const Index c0 = ch * kChunk, c1 = std::min(nc, c0 + kChunk);
+    if (track)
+      contact_chunk<true>(p, C, c0, c1, dt, strain, friction);
+    else
+      contact_chunk<false>(p, C, c0, c1, dt, strain, friction);
     work.sum_a[ch] = strain;
     work.sum_b[ch] = friction;
   }
