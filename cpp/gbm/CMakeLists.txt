@@ -32,7 +32,7 @@ endif()
 if(GBM_NATIVE_ARCH)
   target_compile_options(gbm_core PUBLIC -march=native)
 endif()
-# The contact loop's evaluation pass (forces/pair_block.hpp) vectorises only where √ need not set
+# The contact loop (forces/linear_contacts.cpp) vectorises only where √ need not set
 # errno and a select may compute both of its sides; neither changes a value (IEEE rounding is
 # the same in a vector lane), and nothing in the engine reads errno or FP flags.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

@@ -1,4 +1,4 @@
-// The contact loop (gathered blocks, a branch-free vectorised pass) against the scalar law it
+// The contact loop (blocks of 64, a branch-free vectorised pass) against the scalar law it
 // replaces, row by row and bit for bit: LinearEvaluator::update in pair_frame's frame, and the
 // energy sums added in contact order. Rows cover every branch of the scalar law: open,
 // touching, pressed to exactly zero overlap, coincident centres, slipping, ks = 0, μ = 0, and

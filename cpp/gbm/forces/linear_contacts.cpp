@@ -1,24 +1,41 @@
 // Family 1: linear frictional contacts between discs (PFC `linear`), the contact loop.
 //
-// Each chunk is done in blocks: a scalar pass gathers the pairs' inputs (forces/pair_block.hpp),
-// then a branch-free pass evaluates the law on them, vectorised, bit for bit the scalar law of
-// LinearEvaluator::update and pair_frame (energy sums stay in contact order).
+// Each chunk is done in blocks of kBlock contacts by a branch-free pass that the compiler
+// vectorises (an open contact's lanes are computed, then set to zero by a select). Every lane
+// does the operations of LinearEvaluator::update and pair_frame in their order, and IEEE +, −,
+// ×, ÷ and √ round the same in a vector lane as in a scalar, so the forces are the scalar law's
+// bit for bit; the energy terms go to scratch and are summed in contact order.
 #include <algorithm>
 #include <cmath>
 
 #include "gbm/forces/chunks.hpp"
 #include "gbm/forces/forces.hpp"
-#include "gbm/forces/pair_block.hpp"
 #include "gbm/models/linear.hpp"
 
 namespace gbm {
 namespace {
 
-/// The law on one gathered block, written to the table's rows c0 … c0 + n − 1. Track: also the
-/// per-contact strain energy and friction dissipation (LinearEvaluator's) into g. Out of line:
+constexpr Index kBlock = 64;  // contacts per block: its energy scratch, 1 KB, stays in L1
+
+/// The particle columns the loop reads.
+struct ParticleView {
+  const Real *px, *pv, *pw, *pr;  ///< (N×2) m, (N×2) m/s, (N) rad/s, (N) m
+};
+
+/// One block's per-contact energy terms (energy tracking only), (kBlock) each.
+struct EnergyScratch {
+  alignas(64) Real strain[kBlock];    ///< J, stored in the springs
+  alignas(64) Real friction[kBlock];  ///< J, lost to slip or released by an opening contact
+};
+
+/// The law on the table's rows c0 … c0 + n − 1 (n ≤ kBlock). Track: also the per-contact
+/// strain energy and friction dissipation (LinearEvaluator's) into e. Out of line:
 /// inlined into its caller, the loop is no longer vectorised by GCC 12.
 template <bool Track>
-[[gnu::noinline]] void evaluate_block(ContactTable& C, Index c0, Index n, Real dt, PairBlock& g) {
+[[gnu::noinline]] void evaluate_block(ContactTable& C, Index c0, Index n, Real dt,
+                                      const ParticleView& p, EnergyScratch& e) {
+  const Index* ii = C.i.data() + c0;
+  const Index* jj = C.j.data() + c0;
   Real* fn_out = C.fn.data() + c0;
   Real* fs_io = C.fs.data() + c0;
   Real* fx_out = C.fx.data() + c0;
@@ -30,8 +47,10 @@ template <bool Track>
   const Real* mu_in = C.mu.data() + c0;
 #pragma omp simd
   for (Index k = 0; k < n; ++k) {
-    const Real dx = g.dx[k], dy = g.dy[k];
-    const Real sum_r = g.ri[k] + g.rj[k];
+    const Index a = ii[k], b = jj[k];
+    const Real dx = p.px[2 * b] - p.px[2 * a], dy = p.px[2 * b + 1] - p.px[2 * a + 1];
+    const Real ri = p.pr[a], rj = p.pr[b];
+    const Real sum_r = ri + rj;
     const Real d2 = dx * dx + dy * dy;
     const bool touching = d2 < sum_r * sum_r;
     // pair_frame(dx, dy, √d2); every quotient is formed in every lane and selected after
@@ -42,9 +61,10 @@ template <bool Track>
     const Real nx = d > 0.0 ? dx * inv_d : 1.0;
     const Real ny = dy * inv_d;
     const Real overlap = sum_r - d;
-    const Real ai = g.ri[k] - 0.5 * overlap, aj = g.rj[k] - 0.5 * overlap;
+    const Real ai = ri - 0.5 * overlap, aj = rj - 0.5 * overlap;
     // relative velocity of j w.r.t. i at the contact point, along t̂ = (−ny, nx)
-    const Real vt = g.dvx[k] * (-ny) + g.dvy[k] * nx - g.wj[k] * aj - g.wi[k] * ai;
+    const Real vt = (p.pv[2 * b] - p.pv[2 * a]) * (-ny) + (p.pv[2 * b + 1] - p.pv[2 * a + 1]) * nx -
+                    p.pw[b] * aj - p.pw[a] * ai;
     const Real shear_increment = vt * dt;
     // LinearEvaluator::update: open (overlap ≤ 0) gives no force
     const Real fs_old = fs_io[k], kn = kn_in[k], ks = ks_in[k];
@@ -66,7 +86,7 @@ template <bool Track>
       // back its shear spring's energy as friction
       const Real normal_energy = 0.5 * fn * fn / kn, shear_energy = 0.5 * fs * fs / ks;
       const Real e_n = kn > 0.0 ? normal_energy : 0.0;
-      const Real e = ks > 0.0 ? e_n + shear_energy : e_n;
+      const Real stored = ks > 0.0 ? e_n + shear_energy : e_n;
       const Real slip_loss =
           -0.5 * shear_increment * (fs_old + fs) - 0.5 * (fs * fs - fs_old * fs_old) / ks;
       const Real slip_lost = slip ? slip_loss : 0.0;
@@ -74,8 +94,8 @@ template <bool Track>
       const Real slipped = pressed ? slip_kept : 0.0;
       const Real shear_held = 0.5 * fs_old * fs_old / ks;
       const Real released = fs_old != 0.0 ? shear_held : 0.0;
-      g.energy[k] = touching ? e : 0.0;
-      g.lost[k] = touching ? slipped : released;
+      e.strain[k] = touching ? stored : 0.0;
+      e.friction[k] = touching ? slipped : released;
     }
     fn_out[k] = touching ? fn : 0.0;
     fs_io[k] = touching ? fs : 0.0;
@@ -89,15 +109,14 @@ template <bool Track>
 template <bool Track>
 void contact_chunk(const ParticleView& p, ContactTable& C, Index c_begin, Index c_end, Real dt,
                    Real& strain, Real& friction) {
-  PairBlock g;
-  for (Index c0 = c_begin; c0 < c_end; c0 += kPairBlock) {
-    const Index n = std::min(kPairBlock, c_end - c0);
-    gather_pairs(p, C.i.data(), C.j.data(), c0, n, g);
-    evaluate_block<Track>(C, c0, n, dt, g);
+  EnergyScratch e;
+  for (Index c0 = c_begin; c0 < c_end; c0 += kBlock) {
+    const Index n = std::min(kBlock, c_end - c0);
+    evaluate_block<Track>(C, c0, n, dt, p, e);
     if constexpr (Track) {
       for (Index k = 0; k < n; ++k) {  // in contact order, as the scalar loop added them
-        strain += g.energy[k];
-        friction += g.lost[k];
+        strain += e.strain[k];
+        friction += e.friction[k];
       }
     }
   }
