@@ -88,7 +88,7 @@ gbm::State scene(unsigned seed) {
     rho[k] = 2600.0;
   }
   pos.row(1) = pos.row(0);                  // row 0: coincident centres
-  pos(3, 0) = pos(2, 0) + rad[2] + rad[3];  // row 1: touching at exactly zero overlap
+  pos(3, 0) = pos(2, 0) + rad[2] + rad[3];  // row 1: touching at zero overlap, to rounding
   pos(3, 1) = pos(2, 1);
   gbm::State s;
   s.particles.add_discs(pos, rad, rho, 1.0);

@@ -1,15 +1,16 @@
 // Family 1: linear frictional contacts between discs (PFC `linear`), the contact loop.
 //
 // Each chunk is done in blocks of kBlock contacts by a branch-free pass that the compiler
-// vectorises (an open contact's lanes are computed, then set to zero by a select). Every lane
-// does the operations of LinearEvaluator::update and pair_frame in their order, and IEEE +, −,
-// ×, ÷ and √ round the same in a vector lane as in a scalar, so the forces are the scalar law's
-// bit for bit; the energy terms go to scratch and are summed in contact order.
+// vectorises (an open contact's lanes are computed, then set to zero by a select): pair_frame
+// and LinearEvaluator are written with selects for it. IEEE +, −, ×, ÷ and √ round the same in
+// a vector lane as in a scalar, so the forces are the scalar law's bit for bit; the energy
+// terms go to scratch and are summed in contact order.
 #include <algorithm>
 #include <cmath>
 
 #include "gbm/forces/chunks.hpp"
 #include "gbm/forces/forces.hpp"
+#include "gbm/forces/pair_frame.hpp"
 #include "gbm/models/linear.hpp"
 
 namespace gbm {
@@ -53,49 +54,25 @@ template <bool Track>
     const Real sum_r = ri + rj;
     const Real d2 = dx * dx + dy * dy;
     const bool touching = d2 < sum_r * sum_r;
-    // pair_frame(dx, dy, √d2); every quotient is formed in every lane and selected after
-    // (a select, not a branch, so the loop vectorises; unused lanes may hold inf or NaN)
-    const Real d = std::sqrt(d2);
-    const Real recip_d = 1.0 / d;
-    const Real inv_d = d > 0.0 ? recip_d : 0.0;
-    const Real nx = d > 0.0 ? dx * inv_d : 1.0;
-    const Real ny = dy * inv_d;
-    const Real overlap = sum_r - d;
+    // every lane forms the contact's law, an open one (not touching) is zeroed after
+    const PairFrame f = pair_frame(dx, dy, std::sqrt(d2));
+    const Real overlap = sum_r - f.d;
     const Real ai = ri - 0.5 * overlap, aj = rj - 0.5 * overlap;
     // relative velocity of j w.r.t. i at the contact point, along t̂ = (−ny, nx)
-    const Real vt = (p.pv[2 * b] - p.pv[2 * a]) * (-ny) + (p.pv[2 * b + 1] - p.pv[2 * a + 1]) * nx -
-                    p.pw[b] * aj - p.pw[a] * ai;
-    const Real shear_increment = vt * dt;
-    // LinearEvaluator::update: open (overlap ≤ 0) gives no force
+    const Real vt = (p.pv[2 * b] - p.pv[2 * a]) * (-f.ny) +
+                    (p.pv[2 * b + 1] - p.pv[2 * a + 1]) * f.nx - p.pw[b] * aj - p.pw[a] * ai;
     const Real fs_old = fs_io[k], kn = kn_in[k], ks = ks_in[k];
-    const bool pressed = overlap > 0.0;
-    // the law on every lane; an open lane (overlap ≤ 0) is zeroed after, as update() returns
-    // zeros for it (its limit then is never read)
-    const Real fn_pressed = kn * overlap;
-    const Real trial = fs_old - ks * shear_increment;
-    const Real limit = mu_in[k] * fn_pressed;
-    const bool slip = std::abs(trial) > limit;
-    const Real fs_pressed = slip ? std::copysign(limit, trial) : trial;
-    const Real fn = pressed ? fn_pressed : 0.0;
-    const Real fs = pressed ? fs_pressed : 0.0;
-    const Real fx = fn * nx - fs * ny;
-    const Real fy = fn * ny + fs * nx;
+    const LinearUpdate u = LinearEvaluator::update(overlap, vt * dt, fs_old, kn, ks, mu_in[k]);
+    const Real fn = u.fn, fs = u.fs;
+    const Real fx = fn * f.nx - fs * f.ny;
+    const Real fy = fn * f.ny + fs * f.nx;
     const Real mi = -ai * fs, mj = -aj * fs;
     if constexpr (Track) {
-      // LinearEvaluator::energy and update's slip dissipation; a contact that opened gives
-      // back its shear spring's energy as friction
-      const Real normal_energy = 0.5 * fn * fn / kn, shear_energy = 0.5 * fs * fs / ks;
-      const Real e_n = kn > 0.0 ? normal_energy : 0.0;
-      const Real stored = ks > 0.0 ? e_n + shear_energy : e_n;
-      const Real slip_loss =
-          -0.5 * shear_increment * (fs_old + fs) - 0.5 * (fs * fs - fs_old * fs_old) / ks;
-      const Real slip_lost = slip ? slip_loss : 0.0;
-      const Real slip_kept = ks > 0.0 ? slip_lost : 0.0;
-      const Real slipped = pressed ? slip_kept : 0.0;
+      // a contact that opened gives back its shear spring's energy as friction
       const Real shear_held = 0.5 * fs_old * fs_old / ks;
       const Real released = fs_old != 0.0 ? shear_held : 0.0;
-      e.strain[k] = touching ? stored : 0.0;
-      e.friction[k] = touching ? slipped : released;
+      e.strain[k] = touching ? LinearEvaluator::energy(fn, fs, kn, ks) : 0.0;
+      e.friction[k] = touching ? u.dissipated : released;
     }
     fn_out[k] = touching ? fn : 0.0;
     fs_io[k] = touching ? fs : 0.0;

@@ -20,7 +20,8 @@ struct PairFrame {
 /// The frame from the offset and its length, with one division (the hot loops' form: n̂ is
 /// (dx, dy) × (1/d)).
 inline PairFrame pair_frame(Real dx, Real dy, Real d) {
-  const Real inv_d = d > 0.0 ? 1.0 / d : 0.0;
+  const Real recip = 1.0 / d;  // formed even for d = 0 (then unused): a select, not a branch
+  const Real inv_d = d > 0.0 ? recip : 0.0;
   return PairFrame{dx, dy, d, d > 0.0 ? dx * inv_d : 1.0, dy * inv_d};
 }
 

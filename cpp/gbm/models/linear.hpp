@@ -19,24 +19,27 @@ struct LinearUpdate {
 /// Linear contact evaluator. Parameters per contact (kn, ks in N/m; mu dimensionless).
 struct LinearEvaluator {
   /// overlap: m (> 0 in contact); shear_increment: Δδs = v_rel·t̂·Δt, m; fs_old: N.
+  /// Branch-free (each select forms both sides and keeps one), so that the contact loop that
+  /// inlines it vectorises (forces/linear_contacts.cpp).
   static inline LinearUpdate update(Real overlap, Real shear_increment, Real fs_old, Real kn,
                                     Real ks, Real mu) {
-    LinearUpdate u;
-    if (!(overlap > 0.0)) return u;  // open: no force, history reset
-    u.fn = kn * overlap;
+    const bool pressed = overlap > 0.0;  // open: no force, history reset
+    const Real fn = kn * overlap;
     const Real trial = fs_old - ks * shear_increment;
-    const Real limit = mu * u.fn;
-    if (std::abs(trial) > limit) {
-      u.fs = std::copysign(limit, trial);
-      u.slip = true;
-      // work put into the contact, −Δδs·(fs_old + fs)/2, minus the change of spring energy
-      // (fs² − fs_old²)/(2ks): the energy lost to sliding (PFC's slip energy)
-      if (ks > 0.0)
-        u.dissipated =
-            -0.5 * shear_increment * (fs_old + u.fs) - 0.5 * (u.fs * u.fs - fs_old * fs_old) / ks;
-    } else {
-      u.fs = trial;
-    }
+    const Real limit = mu * fn;
+    const bool slip = std::abs(trial) > limit;
+    const Real fs = slip ? std::copysign(limit, trial) : trial;
+    // work put into the contact, −Δδs·(fs_old + fs)/2, minus the change of spring energy
+    // (fs² − fs_old²)/(2ks): the energy lost to sliding (PFC's slip energy)
+    const Real slip_loss =
+        -0.5 * shear_increment * (fs_old + fs) - 0.5 * (fs * fs - fs_old * fs_old) / ks;
+    const Real with_spring = ks > 0.0 ? slip_loss : 0.0;
+    const Real lost = slip ? with_spring : 0.0;
+    LinearUpdate u;
+    u.fn = pressed ? fn : 0.0;
+    u.fs = pressed ? fs : 0.0;
+    u.slip = pressed & slip;
+    u.dissipated = pressed ? lost : 0.0;
     return u;
   }
 
@@ -46,12 +49,11 @@ struct LinearEvaluator {
     return update(overlap, shear_increment, fs_old, kn, ks, mu);
   }
 
-  /// Strain energy stored in the springs, J.
+  /// Strain energy stored in the springs, J (branch-free as update()).
   static inline Real energy(Real fn, Real fs, Real kn, Real ks) {
-    Real e = 0.0;
-    if (kn > 0.0) e += 0.5 * fn * fn / kn;
-    if (ks > 0.0) e += 0.5 * fs * fs / ks;
-    return e;
+    const Real normal = 0.5 * fn * fn / kn, shear = 0.5 * fs * fs / ks;
+    const Real e = kn > 0.0 ? normal : 0.0;
+    return ks > 0.0 ? e + shear : e;
   }
 };
 
