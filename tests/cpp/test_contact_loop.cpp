@@ -26,7 +26,8 @@ std::uint64_t bits(Real x) {
   return b;
 }
 
-/// The contact loop as it was before the blocks (commit 96719d2), one contact at a time.
+/// The contact loop as it was before the blocks (commit 96719d2), one contact at a time, with
+/// its branch on open contacts; the law itself is LinearEvaluator's (closed forms: test_linear).
 struct Reference {
   std::vector<Real> fn, fs, fx, fy, mi, mj;
   Real strain = 0.0, friction = 0.0;
