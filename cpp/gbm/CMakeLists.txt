@@ -32,10 +32,11 @@ endif()
 if(GBM_NATIVE_ARCH)
   target_compile_options(gbm_core PUBLIC -march=native)
 endif()
-# The contact loop (forces/linear_contacts.cpp) vectorises only where √ need not set
-# errno and a select may compute both of its sides; neither changes a value (IEEE rounding is
-# the same in a vector lane), and nothing in the engine reads errno or FP flags.
+# The contact loop (forces/linear_contacts.cpp) and the untracked kick (integrate/verlet.cpp)
+# vectorise only where √ need not set errno and a select may compute both of its sides; neither
+# changes a value (IEEE rounding is the same in a vector lane), and nothing in the engine reads
+# errno or FP flags.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(forces/linear_contacts.cpp PROPERTIES
+  set_source_files_properties(forces/linear_contacts.cpp integrate/verlet.cpp PROPERTIES
     COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-fopenmp-simd")
 endif()

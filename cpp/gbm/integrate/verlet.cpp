@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "gbm/core/errors.hpp"
 #include "gbm/forces/chunks.hpp"
@@ -14,8 +15,10 @@ inline Real damped(Real f, Real v, Real alpha) {
   // local damping: F·(1 − α·sign(F·v)), sign(0) = 0. Branch-free: while a specimen cracks the
   // sign of F·v is random and a branch mispredicts; the products are the same as the branches'
   // (1 − α·1 = 1 − α exactly)
+  // (selects of doubles rather than a difference of bools converted: the same −1, 0, 1, and no
+  // integer lanes in the vectorised kick)
   const Real fv = f * v;
-  const Real sign = static_cast<Real>((fv > 0.0) - (fv < 0.0));
+  const Real sign = (fv > 0.0 ? 1.0 : 0.0) - (fv < 0.0 ? 1.0 : 0.0);
   return f * (1.0 - alpha * sign);
 }
 
@@ -70,6 +73,73 @@ inline void kick_rotation(Real* th, Real* w, Real mo, Real inertia, bool fixed, 
   *th += *w * dt;
 }
 
+/// Whether row k's position, rotation and velocities are all finite (their sum is: a sum that
+/// overflows counts as not finite).
+inline bool finite_row(const Real* x, const Real* v, const Real* w, const Real* th, Index k) {
+  return std::isfinite(x[2 * k] + x[2 * k + 1] + v[2 * k] + v[2 * k + 1] + w[k] + th[k]);
+}
+
+/// The kick and drift of rows [k0, k1) without the energy sums, written with selects (no branch
+/// on fixity or on the finite check) so that the compiler vectorises it: value for value the
+/// operations of kick_component and kick_rotation. kAnyFixed false: no row of the range is fixed
+/// (the fixity bytes are not read, and the loop has only double lanes). Returns the largest
+/// squared displacement since the build (xb: the positions then, (N, 2) m) and false if a row's
+/// finite_row sum is not finite (x − x is 0 for finite x, NaN for ±inf and NaN).
+template <bool kAnyFixed>
+bool kick_drift_untracked(ParticleState& P, const Real* xb, Index k0, Index k1, Real alpha,
+                          Real kick, Real dt, Real& max_d2_out) {
+  Real* x = P.pos.data();
+  Real* v = P.vel.data();
+  Real* w = P.spin.data();
+  Real* th = P.rot.data();
+  const Real *f = P.force.data(), *mo = P.moment.data();
+  const Real *mass = P.mass.data(), *inertia = P.inertia.data();
+  const std::uint8_t* fixity = P.fixity.data();
+  Real max_d2 = 0.0, probe = 0.0;
+#pragma omp simd reduction(max : max_d2) reduction(+ : probe)
+  for (Index k = k0; k < k1; ++k) {
+    const Real inv_m = 1.0 / mass[k];
+    const unsigned fix = kAnyFixed ? fixity[k] : 0u;
+    const Real vx0 = v[2 * k], vy0 = v[2 * k + 1], w0 = w[k];
+    const Real vx1 = vx0 + damped(f[2 * k], vx0, alpha) * inv_m * kick;
+    const Real vy1 = vy0 + damped(f[2 * k + 1], vy0, alpha) * inv_m * kick;
+    const Real w1 = w0 + damped(mo[k], w0, alpha) / inertia[k] * kick;
+    const Real vx = (fix & kFixVx) ? vx0 : vx1;
+    const Real vy = (fix & kFixVy) ? vy0 : vy1;
+    const Real ws = (fix & kFixSpin) ? w0 : w1;
+    const Real px = x[2 * k] + vx * dt, py = x[2 * k + 1] + vy * dt, pth = th[k] + ws * dt;
+    v[2 * k] = vx;
+    v[2 * k + 1] = vy;
+    w[k] = ws;
+    x[2 * k] = px;
+    x[2 * k + 1] = py;
+    th[k] = pth;
+    const Real ddx = px - xb[2 * k], ddy = py - xb[2 * k + 1];
+    max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
+    const Real all = px + py + vx + vy + ws + pth;  // finite_row's sum, in its order
+    probe += all - all;
+  }
+  max_d2_out = std::max(max_d2_out, max_d2);
+  return probe == 0.0;
+}
+
+/// One chunk [k0, k1) of the untracked kick: the vectorised pass (the variant that skips the
+/// fixity bytes where no row of the chunk is fixed), then, only where it met a non-finite value,
+/// the largest such row into `bad`.
+void kick_chunk_untracked(ParticleState& P, const Real* xb, Index k0, Index k1, Real alpha,
+                          Real kick, Real dt, Real& max_d2, Index& bad) {
+  const std::uint8_t* fixity = P.fixity.data();
+  const bool any_fixed =
+      std::any_of(fixity + k0, fixity + k1, [](std::uint8_t b) { return b != 0; });
+  const bool finite = any_fixed
+                          ? kick_drift_untracked<true>(P, xb, k0, k1, alpha, kick, dt, max_d2)
+                          : kick_drift_untracked<false>(P, xb, k0, k1, alpha, kick, dt, max_d2);
+  if (finite) return;
+  for (Index k = k0; k < k1; ++k)
+    if (!finite_row(P.pos.data(), P.vel.data(), P.spin.data(), P.rot.data(), k))
+      bad = std::max(bad, k);
+}
+
 }  // namespace
 
 void integrate(const Model& model, State& state, Workspace& work, Real dt, int threads) {
@@ -102,6 +172,10 @@ void integrate(const Model& model, State& state, Workspace& work, Real dt, int t
   for (Index ch = 0; ch < nchunk; ++ch) {
     KickSums s;
     const Index k1 = std::min(n, (ch + 1) * kChunk);
+    if (!track) {  // the lab tests' and the genesis's case: no sums, a vectorised pass
+      kick_chunk_untracked(P, xb, ch * kChunk, k1, alpha, kick, dt, max_d2, bad);
+      continue;  // the chunk's sums stay 0
+    }
     for (Index k = ch * kChunk; k < k1; ++k) {
       const Real m = P.mass[k], inv_m = 1.0 / m;
       const std::uint8_t fix = P.fixity[k];
@@ -112,8 +186,7 @@ void integrate(const Model& model, State& state, Workspace& work, Real dt, int t
       kick_rotation(&th[k], &w[k], mo[k], P.inertia[k], fix & kFixSpin, alpha, kick, dt, track, s);
       const Real ddx = x[2 * k] - xb[2 * k], ddy = x[2 * k + 1] - xb[2 * k + 1];
       max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
-      if (!std::isfinite(x[2 * k] + x[2 * k + 1] + v[2 * k] + v[2 * k + 1] + w[k] + th[k]))
-        bad = std::max(bad, k);
+      if (!finite_row(x, v, w, th, k)) bad = std::max(bad, k);
     }
     work.sum_a[ch] = s.ke;
     work.sum_b[ch] = s.damp;
