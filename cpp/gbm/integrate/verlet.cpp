@@ -14,9 +14,8 @@ namespace {
 inline Real damped(Real f, Real v, Real alpha) {
   // local damping: F·(1 − α·sign(F·v)), sign(0) = 0. Branch-free: while a specimen cracks the
   // sign of F·v is random and a branch mispredicts; the products are the same as the branches'
-  // (1 − α·1 = 1 − α exactly)
-  // (selects of doubles rather than a difference of bools converted: the same −1, 0, 1, and no
-  // integer lanes in the vectorised kick)
+  // (1 − α·1 = 1 − α exactly). The sign is a difference of selects of doubles, so that the
+  // vectorised kick has no integer lanes.
   const Real fv = f * v;
   const Real sign = (fv > 0.0 ? 1.0 : 0.0) - (fv < 0.0 ? 1.0 : 0.0);
   return f * (1.0 - alpha * sign);
@@ -129,9 +128,10 @@ bool kick_drift_untracked(ParticleState& P, const Real* xb, Index k0, Index k1, 
 void kick_chunk_untracked(ParticleState& P, const Real* xb, Index k0, Index k1, Real alpha,
                           Real kick, Real dt, Real& max_d2, Index& bad) {
   const std::uint8_t* fixity = P.fixity.data();
-  const bool any_fixed =
-      std::any_of(fixity + k0, fixity + k1, [](std::uint8_t b) { return b != 0; });
-  const bool finite = any_fixed
+  std::uint8_t any_fixed = 0;  // an OR over the chunk's fixity bytes (vectorised, no early exit)
+#pragma omp simd reduction(| : any_fixed)
+  for (Index k = k0; k < k1; ++k) any_fixed |= fixity[k];
+  const bool finite = any_fixed != 0
                           ? kick_drift_untracked<true>(P, xb, k0, k1, alpha, kick, dt, max_d2)
                           : kick_drift_untracked<false>(P, xb, k0, k1, alpha, kick, dt, max_d2);
   if (finite) return;
