@@ -15,6 +15,7 @@ add_executable(gbm_tests
   test_fire.cpp
   test_contact_loop.cpp
   test_integrate.cpp
+  test_force_threads.cpp
 )
 target_link_libraries(gbm_tests PRIVATE gbm_core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(gbm_tests DISCOVERY_TIMEOUT 60)
