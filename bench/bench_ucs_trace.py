@@ -2,8 +2,11 @@
 defaults (the specimen built first, from --cache when given, and not timed), with the engine's
 wall time per step through the test beside what could make a step dearer as the specimen
 cracks: neighbour-list rebuilds, the linear contacts' rows (the Verlet candidate pairs that
-no bond or joint links) and those touching, the intact bonds, and the crack count. One row
-per --bin chunks of the loading loop (200 steps each).
+no bond or joint links) and those touching, the intact bonds, the crack count, and the
+subnormal doubles among the engine's state that the bindings show (velocities and every float
+column of the contact, bond and joint tables: a subnormal operand makes x86 arithmetic take a
+slow path). One row per --bin chunks of the loading loop (200 steps each); --max-strain stops
+the test early.
 
 The time of a chunk is the wall time from the end of one history sample to the start of the
 next: the engine's steps and the loop's own Python, not this script's counting (which runs
@@ -29,6 +32,17 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_step import header  # noqa: E402  (a sibling script, not a package)
 
 
+def subnormals(*tables: dict[str, np.ndarray] | np.ndarray) -> int:
+    """Nonzero doubles below the smallest normal one, over the float arrays given."""
+    tiny = np.finfo(np.float64).tiny
+    arrays = [a for t in tables for a in (t.values() if isinstance(t, dict) else [t])]
+    return sum(
+        int(np.count_nonzero((a != 0) & (np.abs(a) < tiny)))
+        for a in map(np.asarray, arrays)
+        if a.dtype == np.float64
+    )
+
+
 class Trace:
     """Wraps platens.Loading.sample: per chunk, the engine's wall time and the link counts."""
 
@@ -41,7 +55,7 @@ class Trace:
         start = time.perf_counter()
         row = self.original(load, lateral_stress)
         sim = load.sim
-        contacts = sim.contacts()
+        contacts, bonds = sim.contacts(), sim.bonds()
         self.rows.append(
             {
                 "step": sim.step,
@@ -51,8 +65,9 @@ class Trace:
                 "rebuilds": sim.n_rebuilds,
                 "pairs": len(contacts["fn"]),
                 "touching": int(np.count_nonzero(contacts["fn"])),
-                "bonds": int(np.count_nonzero(sim.bonds()["state"] == 3)),  # kBonded
+                "bonds": int(np.count_nonzero(bonds["state"] == 3)),  # kBonded
                 "cracks": len(sim.cracks()["step"]),
+                "subnormal": subnormals(np.asarray(sim.velocities), contacts, bonds, sim.joints()),
             }
         )
         self.last_end = time.perf_counter()
@@ -77,6 +92,7 @@ def binned(rows: list[dict[str, float]], size: int) -> list[dict[str, float]]:
                 "touching": last["touching"],
                 "bonds": last["bonds"],
                 "cracks": last["cracks"],
+                "subnormal": last["subnormal"],
             }
         )
     return out
@@ -90,6 +106,7 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--cache", type=Path, default=None, help="packing cache folder")
     ap.add_argument("--bin", type=int, default=25, help="chunks per printed row")
+    ap.add_argument("--max-strain", type=float, default=0.02, help="the test's own default")
     args = ap.parse_args()
     print(header())
     spec = make_specimen(
@@ -105,7 +122,7 @@ def main() -> None:
     platens.Loading.sample = lambda load, lateral=0.0: trace.sample(load, lateral)
     t0 = time.perf_counter()
     try:
-        res = ucs(spec)
+        res = ucs(spec, max_strain=args.max_strain)
     finally:
         platens.Loading.sample = trace.original
     wall = time.perf_counter() - t0
