@@ -16,33 +16,21 @@ from pathlib import Path
 import numpy as np
 
 import gbmpp
-from gbmpp import rocks
-from gbmpp.genesis.specimen import make_specimen
 from gbmpp.protocols.ucs import ucs
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_step import header  # noqa: E402  (a sibling script, not a package)
+from ldb_specimen import add_specimen_args, ldb_specimen  # noqa: E402
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--width", type=float, default=0.05)
-    ap.add_argument("--height", type=float, default=0.10)
-    ap.add_argument("--seed", type=int, default=201)
-    ap.add_argument("--threads", type=int, default=None)
+    add_specimen_args(ap)
     ap.add_argument("--strain-rate", type=float, default=4.0, help="1/s")
     ap.add_argument("--max-strain", type=float, default=0.001, help="the loading stops here")
-    ap.add_argument("--cache", type=Path, default=None, help="packing cache folder")
     args = ap.parse_args()
     print(header(f"package {Path(gbmpp.__file__).parent}"))
-    spec = make_specimen(
-        rocks.ldb_granite(),
-        width=args.width,
-        height=args.height,
-        seed=args.seed,
-        threads=args.threads,
-        packing_cache=args.cache,
-    )
+    spec = ldb_specimen(args)
     steps0 = spec.sim.step
     t0 = time.perf_counter()
     res = ucs(spec, strain_rate=args.strain_rate, max_strain=args.max_strain)

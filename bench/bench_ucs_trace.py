@@ -23,13 +23,13 @@ from pathlib import Path
 
 import numpy as np
 
-from gbmpp import rocks
-from gbmpp.genesis.specimen import make_specimen
+from gbmpp import BondState
 from gbmpp.protocols import platens
 from gbmpp.protocols.ucs import ucs
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_step import header  # noqa: E402  (a sibling script, not a package)
+from ldb_specimen import add_specimen_args, ldb_specimen  # noqa: E402
 
 
 def subnormals(*tables: dict[str, np.ndarray] | np.ndarray) -> int:
@@ -65,7 +65,7 @@ class Trace:
                 "rebuilds": sim.n_rebuilds,
                 "pairs": len(contacts["fn"]),
                 "touching": int(np.count_nonzero(contacts["fn"])),
-                "bonds": int(np.count_nonzero(bonds["state"] == 3)),  # kBonded
+                "bonds": int(np.count_nonzero(bonds["state"] == BondState.bonded)),
                 "cracks": len(sim.cracks()["step"]),
                 "subnormal": subnormals(np.asarray(sim.velocities), contacts, bonds, sim.joints()),
             }
@@ -79,8 +79,8 @@ def binned(rows: list[dict[str, float]], size: int) -> list[dict[str, float]]:
     out = []
     for k in range(1, len(rows), size):
         part = rows[k : k + size]
-        steps = part[-1]["step"] - rows[k - 1]["step"]
-        first, last = rows[k - 1], part[-1]
+        first, last = rows[k - 1], part[-1]  # the bin runs from first's sample to last's
+        steps = last["step"] - first["step"]
         out.append(
             {
                 "steps_to": last["step"],
@@ -100,23 +100,12 @@ def binned(rows: list[dict[str, float]], size: int) -> list[dict[str, float]]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--width", type=float, default=0.05)
-    ap.add_argument("--height", type=float, default=0.10)
-    ap.add_argument("--seed", type=int, default=201)
-    ap.add_argument("--threads", type=int, default=None)
-    ap.add_argument("--cache", type=Path, default=None, help="packing cache folder")
+    add_specimen_args(ap)
     ap.add_argument("--bin", type=int, default=25, help="chunks per printed row")
     ap.add_argument("--max-strain", type=float, default=0.02, help="the test's own default")
     args = ap.parse_args()
     print(header())
-    spec = make_specimen(
-        rocks.ldb_granite(),
-        width=args.width,
-        height=args.height,
-        seed=args.seed,
-        threads=args.threads,
-        packing_cache=args.cache,
-    )
+    spec = ldb_specimen(args)
     trace = Trace()
     # a function, not the bound method, so that each Loading passes itself
     platens.Loading.sample = lambda load, lateral=0.0: trace.sample(load, lateral)
